@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "potential/ssip_factory.hpp"
+#include "section/cross_section.hpp"
 #include "section/section_stiffness.hpp"
 
 namespace sectio::model {
@@ -57,6 +59,9 @@ struct BeamDefinition {
   std::string name;
   GeometryDefinition geometry;
   SectionDefinition section;
+  // false: the elements carry no elastic energy (the beam is held together by a short-range
+  // SSIP only, paper section 5.2); the interpolation of positions and triads is unchanged
+  bool internal_elasticity = true;
   int elements = 1;
   int order = 1;         // Lagrange order of the centerline: 1..4
   int gauss_points = 0;  // 0 = default (order, i.e. reduced integration)
@@ -97,6 +102,61 @@ struct LineLoadDefinition {
   SourceLocation where;
 };
 
+// A cross-section of a beam: a node (start, end, beam-local index) or any reference
+// arclength s in [0, length] (between nodes: the element interpolation).
+struct SectionRef {
+  std::string beam;
+  enum class Kind { Start, End, Node, Arclength } kind = Kind::End;
+  int node = 0;
+  double s = 0;
+  SourceLocation where;
+};
+
+// Interaction energy Pi = int int pi(R21, Psi21) ds2 ds1 (eq. 23, 50) between two beams,
+// between every pair of distinct beams, or within one beam.
+struct InteractionDefinition {
+  std::string name;
+  enum class Pairs { Between, All, Within } pairs = Pairs::Between;
+  std::string beam_a, beam_b;  // Between: the two beams; Within: beam_a
+  // Within one beam: only section pairs with exclusion <= |s1 - s2| <= range (range 0 = no
+  // upper bound). With a reference offset the law sees (R21 - R21^0, Psi21 - Psi21^0),
+  // the relative coordinates of the same pair of sections in the reference configuration
+  // (eq. 58, section 5.1).
+  double range = 0, exclusion = 0;
+  bool reference_offset = false;
+  potential::SsipDefinition ssip;
+  // Quadratic law as the short-range limit of the beam's own elasticity (eqs. 58-61):
+  // C_R = 3/(2 range^3) diag(EA, GA2, GA3), C_Psi = 3/(2 range^3) diag(GIT, EI2, EI3), so
+  // that int_{-range}^{range} pi ds2 = the Simo-Reissner stored energy (19).
+  bool elastic_limit = false;
+  // Molecule densities (per area) of the two sections for the molecular kinds; the section
+  // shapes come from the beams' sections (or `shape_a/shape_b` when given: a section drawn
+  // and used for stiffness may differ from the interacting layer)
+  double density_a = 1, density_b = 1;
+  std::optional<section::Shape> shape_a, shape_b;
+  int points = 5;        // Gauss points per integration segment (in each of s1, s2)
+  int segments = 1;      // integration segments per element
+  double cutoff = 0;     // centroid distance beyond which section pairs are skipped; 0 = law's
+  SourceLocation where;
+};
+
+// Coupling of two cross-sections (or of one to a fixed frame), section 5.4: the material
+// relative coordinates q = (R21, Psi21) of section b relative to section a, with offset
+// q0 (from the reference configuration by default), constrained on the selected components
+// by a penalty potential (eq. 66) or Lagrange multipliers (eqs. 68-70).
+struct CouplingDefinition {
+  std::string name;
+  SectionRef a;
+  std::optional<SectionRef> b;  // none: a fixed frame
+  // fixed frame (when b is empty): position and rotation vector; default = reference pose of a
+  std::optional<Eigen::Vector3d> frame_position, frame_rotation;
+  enum class Method { Penalty, Lagrange } method = Method::Penalty;
+  double eps_r = 0, eps_psi = 0;  // penalty parameters (translational, rotational)
+  std::array<bool, 6> components{true, true, true, true, true, true};  // R21_1..3, Psi21_1..3
+  std::optional<Eigen::Vector3d> R0, Psi0;  // given offset; default: from the reference
+  SourceLocation where;
+};
+
 struct SolverDefinition {
   int load_steps = 10;
   int max_iterations = 25;
@@ -124,6 +184,8 @@ struct ModelDefinition {
   std::vector<PrescribedDefinition> prescribed;
   std::vector<NodalLoadDefinition> nodal_loads;
   std::vector<LineLoadDefinition> line_loads;
+  std::vector<InteractionDefinition> interactions;
+  std::vector<CouplingDefinition> couplings;
   SolverDefinition solver;
   OutputDefinition output;
 };
