@@ -3,6 +3,8 @@
 // (app/section_command) and model files (io/model_reader). Vocabulary: docs/section-file.md.
 #include <yaml-cpp/yaml.h>
 
+#include <Eigen/Core>
+#include <set>
 #include <stdexcept>
 #include <string>
 
@@ -24,6 +26,45 @@ class SsipInputError : public std::runtime_error {
   int line_;
   std::string key_;
 };
+
+// Line of a node (1-based), 0 if it has none (e.g. a missing key).
+int line_of(const YAML::Node& node);
+
+// Reads one YAML mapping: every error is an SsipInputError at the offending key's own line
+// (or the mapping's line, or `fallback_line`) with its dotted key. Used by the functions below
+// and by the section file's top level.
+class NodeReader {
+ public:
+  NodeReader(const YAML::Node& node, std::string path, int fallback_line);
+  std::string key(const std::string& k) const;  // dotted path of a key
+  [[noreturn]] void fail(const std::string& k, const std::string& message) const;
+  bool has(const std::string& k) const;  // present and not null
+  YAML::Node raw(const std::string& k) const { return node_[k]; }
+  double number(const std::string& k) const;  // finite number, required
+  double number(const std::string& k, double default_value) const;
+  double positive(const std::string& k) const;  // finite number > 0, required
+  std::string text(const std::string& k) const;
+  Eigen::Vector3d vec3(const std::string& k) const;
+  Eigen::Vector3d vec3(const YAML::Node& n, const std::string& k) const;  // n below key k
+  Eigen::Vector2d vec2(const std::string& k) const;
+  Eigen::Vector2d vec2(const YAML::Node& n, const std::string& k) const;
+  // Refuses keys not in `allowed`, keys that are not names, and duplicated keys.
+  void only(const std::set<std::string>& allowed) const;
+  int line() const { return line_; }
+
+ private:
+  double to_number(const YAML::Node& n, const std::string& k) const;
+  YAML::Node node_;
+  std::string path_;
+  int line_;
+};
+
+// The mapping at key `k` of `parent` ("missing or not a mapping" otherwise).
+NodeReader child(const NodeReader& parent, const std::string& k);
+
+// The readers below on an already located mapping (same checks and messages).
+section::CrossSection read_cross_section(const NodeReader& reader);
+potential::MoleculePotential read_molecule_potential(const NodeReader& reader);
 
 // `key_path` is the dotted path of `node` for messages (e.g. "interactions[0].potential").
 // Each function refuses unknown and duplicated keys.

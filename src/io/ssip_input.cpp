@@ -1,0 +1,312 @@
+#include "io/ssip_input.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <vector>
+
+namespace sectio::io {
+
+int line_of(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
+
+NodeReader::NodeReader(const YAML::Node& node, std::string path, int fallback_line)
+    : node_(node), path_(std::move(path)), line_(fallback_line) {
+  if (node_ && node_.IsMap()) line_ = line_of(node_) ? line_of(node_) : fallback_line;
+}
+
+std::string NodeReader::key(const std::string& k) const {
+  return path_.empty() ? k : path_ + "." + k;
+}
+
+void NodeReader::fail(const std::string& k, const std::string& message) const {
+  const YAML::Node n = node_[k];
+  throw SsipInputError(n && line_of(n) ? line_of(n) : line_, key(k), message);
+}
+
+bool NodeReader::has(const std::string& k) const { return node_[k] && !node_[k].IsNull(); }
+
+double NodeReader::number(const std::string& k) const {
+  if (!has(k)) fail(k, "missing (a number is required)");
+  return to_number(node_[k], k);
+}
+
+double NodeReader::number(const std::string& k, double default_value) const {
+  return has(k) ? number(k) : default_value;
+}
+
+double NodeReader::positive(const std::string& k) const {
+  const double v = number(k);
+  if (!(v > 0)) fail(k, "must be positive (got " + node_[k].Scalar() + ")");
+  return v;
+}
+
+std::string NodeReader::text(const std::string& k) const {
+  if (!has(k) || !node_[k].IsScalar()) fail(k, "missing or not a string");
+  return node_[k].as<std::string>();
+}
+
+Eigen::Vector3d NodeReader::vec3(const std::string& k) const { return vec3(node_[k], k); }
+
+Eigen::Vector3d NodeReader::vec3(const YAML::Node& n, const std::string& k) const {
+  if (!n || !n.IsSequence() || n.size() != 3)
+    throw SsipInputError(n && line_of(n) ? line_of(n) : line_, key(k),
+                         "expected a list of 3 numbers");
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i) v(i) = to_number(n[i], k);
+  return v;
+}
+
+Eigen::Vector2d NodeReader::vec2(const YAML::Node& n, const std::string& k) const {
+  if (!n || !n.IsSequence() || n.size() != 2)
+    throw SsipInputError(n && line_of(n) ? line_of(n) : line_, key(k), "expected [x, y]");
+  return {to_number(n[0], k), to_number(n[1], k)};
+}
+
+Eigen::Vector2d NodeReader::vec2(const std::string& k) const {
+  if (!has(k)) fail(k, "missing");
+  return vec2(node_[k], k);
+}
+
+void NodeReader::only(const std::set<std::string>& allowed) const {
+  std::set<std::string> seen;
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    if (!it->first.IsScalar())
+      throw SsipInputError(line_of(it->first) ? line_of(it->first) : line_, key("?"),
+                           "a key must be a name");
+    const std::string k = it->first.as<std::string>();
+    if (!allowed.count(k)) throw SsipInputError(line_of(it->first), key(k), "unknown key");
+    // yaml-cpp keeps duplicated keys silently (one of them wins): refuse them.
+    if (!seen.insert(k).second) throw SsipInputError(line_of(it->first), key(k), "duplicated key");
+  }
+}
+
+double NodeReader::to_number(const YAML::Node& n, const std::string& k) const {
+  try {
+    if (!n.IsScalar()) throw YAML::Exception(n.Mark(), "not a scalar");
+    const double v = n.as<double>();
+    if (!std::isfinite(v)) throw YAML::Exception(n.Mark(), "not finite");
+    return v;
+  } catch (const YAML::Exception&) {
+    throw SsipInputError(line_of(n) ? line_of(n) : line_, key(k), "expected a finite number");
+  }
+}
+
+NodeReader child(const NodeReader& parent, const std::string& k) {
+  const YAML::Node n = parent.raw(k);
+  if (!n || !n.IsMap()) parent.fail(k, "missing or not a mapping");
+  return NodeReader(n, parent.key(k), line_of(n));
+}
+
+section::CrossSection read_cross_section(const NodeReader& r) {
+  r.only({"shape", "radius", "inner_radius", "a", "b", "width", "height", "points", "density",
+          "density_gradient", "density_samples"});
+  section::CrossSection s;
+  const std::string shape = r.text("shape");
+  try {
+    if (shape == "circle") {
+      s.shape = section::circle(r.positive("radius"));
+    } else if (shape == "annulus") {
+      const double outer = r.positive("radius"), inner = r.number("inner_radius");
+      if (!(inner >= 0 && inner < outer))
+        r.fail("inner_radius", "must be in [0, radius) = [0, " + r.raw("radius").Scalar() + ")");
+      s.shape = section::annulus(outer, inner);
+    } else if (shape == "ellipse") {
+      s.shape = section::ellipse(r.positive("a"), r.positive("b"));
+    } else if (shape == "rectangle") {
+      s.shape = section::rectangle(r.positive("width"), r.positive("height"));
+    } else if (shape == "polygon") {
+      const YAML::Node p = r.raw("points");
+      if (!p || !p.IsSequence()) r.fail("points", "expected a list of [x, y] points");
+      std::vector<Eigen::Vector2d> pts;
+      for (const auto& q : p) pts.push_back(r.vec2(q, "points"));
+      try {
+        s.shape = section::polygon(pts);
+      } catch (const std::invalid_argument& e) {
+        r.fail("points", e.what());
+      }
+    } else {
+      r.fail("shape",
+             "unknown shape '" + shape + "' (circle, annulus, ellipse, rectangle, polygon)");
+    }
+  } catch (const std::invalid_argument& e) {
+    throw SsipInputError(r.line(), r.key("shape"), e.what());
+  }
+  s.density.value = r.number("density", 1.0);
+  if (!(s.density.value > 0)) r.fail("density", "must be positive");
+  if (r.has("density_gradient")) s.density.gradient = r.vec2("density_gradient");
+  if (r.has("density_samples")) {
+    const YAML::Node ds = r.raw("density_samples");
+    if (!ds.IsSequence() || ds.size() == 0)
+      r.fail("density_samples", "expected a list of {point: [x, y], value: v}");
+    for (const auto& e : ds) {
+      NodeReader er(e, r.key("density_samples"), line_of(e));
+      er.only({"point", "value"});
+      s.density.sample_points.push_back(er.vec2("point"));
+      s.density.sample_values.push_back(er.number("value"));
+      if (!(s.density.sample_values.back() >= 0)) er.fail("value", "must be >= 0");
+    }
+  }
+  return s;
+}
+
+section::CrossSection read_cross_section(const YAML::Node& node, const std::string& key_path) {
+  if (!node || !node.IsMap())
+    throw SsipInputError(line_of(node), key_path, "missing or not a mapping");
+  return read_cross_section(NodeReader(node, key_path, line_of(node)));
+}
+
+namespace {
+
+potential::PotentialTerm read_term(const NodeReader& r) {
+  using K = potential::PotentialTerm::Kind;
+  potential::PotentialTerm t;
+  const std::string type = r.text("type");
+  if (type == "power") {
+    r.only({"type", "k", "m", "x_reg"});
+    t.kind = K::Power;
+    t.k = r.number("k");
+    t.m = r.number("m");
+  } else if (type == "coulomb") {
+    r.only({"type", "k", "x_reg"});
+    t.kind = K::Power;
+    t.k = r.number("k");
+    t.m = 1;
+  } else if (type == "steric") {
+    r.only({"type", "k", "x_reg"});
+    t.kind = K::Power;
+    t.k = r.number("k");
+    t.m = 12;
+    if (!(t.k > 0)) r.fail("k", "steric repulsion needs k > 0");
+  } else if (type == "lennard_jones") {
+    r.only({"type", "epsilon", "sigma", "x_reg"});
+    t.kind = K::LennardJones;
+    t.epsilon = r.number("epsilon");
+    t.sigma = r.number("sigma");
+    if (!(t.sigma > 0)) r.fail("sigma", "must be positive");
+  } else if (type == "debye") {
+    r.only({"type", "k", "debye_length", "x_reg"});
+    t.kind = K::Debye;
+    t.k = r.number("k");
+    t.lambda = r.number("debye_length");
+    if (!(t.lambda > 0)) r.fail("debye_length", "must be positive");
+  } else if (type == "soft_exponential") {
+    r.only({"type", "k", "length", "x_reg"});
+    t.kind = K::SoftExponential;
+    t.k = r.number("k");
+    t.lambda = r.number("length");
+    if (!(t.lambda > 0)) r.fail("length", "must be positive");
+  } else {
+    r.fail("type", "unknown law type '" + type +
+                       "' (power, coulomb, steric, lennard_jones, debye, soft_exponential, sum)");
+  }
+  return t;
+}
+
+// A material tensor: [c1, c2, c3] (diagonal) or [[..], [..], [..]] (3x3, row by row).
+potential::Mat3 read_tensor(const NodeReader& r, const std::string& k) {
+  const YAML::Node n = r.raw(k);
+  if (!r.has(k) || !n.IsSequence() || n.size() != 3)
+    r.fail(k, "expected 3 numbers (diagonal) or a 3x3 matrix [[..], [..], [..]]");
+  potential::Mat3 C = potential::Mat3::Zero();
+  if (n[0].IsSequence()) {
+    for (int i = 0; i < 3; ++i) C.row(i) = r.vec3(n[i], k).transpose();
+  } else {
+    C.diagonal() = r.vec3(k);
+  }
+  return C;
+}
+
+}  // namespace
+
+potential::MoleculePotential read_molecule_potential(const NodeReader& r) {
+  std::vector<potential::PotentialTerm> terms;
+  if (r.text("type") == "sum") {
+    r.only({"type", "terms", "x_reg"});
+    const YAML::Node ts = r.raw("terms");
+    if (!ts || !ts.IsSequence() || ts.size() == 0) r.fail("terms", "expected a list of laws");
+    for (std::size_t i = 0; i < ts.size(); ++i) {
+      NodeReader tr(ts[i], r.key("terms[" + std::to_string(i) + "]"), line_of(ts[i]));
+      if (!ts[i].IsMap()) r.fail("terms", "each term must be a mapping");
+      if (tr.text("type") == "sum") tr.fail("type", "nested sums are not allowed");
+      if (tr.has("x_reg")) tr.fail("x_reg", "give x_reg on the sum, not on a term");
+      terms.push_back(read_term(tr));
+    }
+  } else {
+    terms.push_back(read_term(r));
+  }
+  const double x_reg = r.number("x_reg", 0.0);
+  if (!(x_reg >= 0)) r.fail("x_reg", "must be >= 0");
+  return potential::MoleculePotential(terms, x_reg);
+}
+
+potential::MoleculePotential read_molecule_potential(const YAML::Node& node,
+                                                     const std::string& key_path) {
+  if (!node || !node.IsMap())
+    throw SsipInputError(line_of(node), key_path, "missing or not a mapping");
+  return read_molecule_potential(NodeReader(node, key_path, line_of(node)));
+}
+
+// The `ssip` value (docs/section-file.md, "SSIP law"):
+//   quadrature (default)      eq. (23) by cross-section quadrature, any sections and Phi
+//   large_separation          closed form, homogeneous circles/annuli, Phi = k x^-m
+//   small_gap                 closed form, homogeneous circles, Phi = k x^-6 (vdW)
+//   table                     a tabulated law saved earlier with --table (key `file`)
+//   quadratic                 eq. (63) with given C_R, C_Psi
+potential::SsipDefinition read_ssip_choice(const YAML::Node& n, const std::string& key_path,
+                                           const std::string& base_folder) {
+  using Kind = potential::SsipDefinition::Kind;
+  potential::SsipDefinition d;
+  if (!n || n.IsNull()) return d;
+  const int line = line_of(n);
+  std::string kind;
+  if (n.IsScalar()) {
+    kind = n.as<std::string>();
+    if (kind == "table")
+      throw SsipInputError(line, key_path, "a table needs a file: ssip: {type: table, file: PATH}");
+    if (kind == "quadratic")
+      throw SsipInputError(line, key_path,
+                           "a quadratic law needs its tensors: ssip: {type: quadratic, C_R: "
+                           "[..], C_Psi: [..]}");
+  } else if (n.IsMap()) {
+    const NodeReader sr(n, key_path, line);
+    kind = sr.text("type");
+    if (kind == "large_separation") {
+      sr.only({"type", "terms"});
+      const double t = sr.number("terms", 2);
+      if (t != 0 && t != 2) sr.fail("terms", "must be 0 (point pair) or 2 (second moments)");
+      d.terms = static_cast<int>(t);
+    } else if (kind == "table") {
+      sr.only({"type", "file"});
+      // Relative paths are taken from the section file's folder, so a file and its table
+      // can move together.
+      std::filesystem::path fp(sr.text("file"));
+      if (fp.is_relative()) fp = std::filesystem::path(base_folder) / fp;
+      d.table_file = fp.string();
+    } else if (kind == "quadratic") {
+      sr.only({"type", "C_R", "C_Psi"});
+      d.C_R = read_tensor(sr, "C_R");
+      d.C_Psi = read_tensor(sr, "C_Psi");
+    } else {
+      sr.only({"type"});
+    }
+  } else {
+    throw SsipInputError(line, key_path, "expected a law name or a mapping {type: ...}");
+  }
+  if (kind == "quadrature") {
+    d.kind = Kind::Quadrature;
+  } else if (kind == "large_separation") {
+    d.kind = Kind::LargeSeparation;
+  } else if (kind == "small_gap") {
+    d.kind = Kind::SmallGap;
+  } else if (kind == "table") {
+    d.kind = Kind::Table;
+  } else if (kind == "quadratic") {
+    d.kind = Kind::Quadratic;
+  } else {
+    throw SsipInputError(line, n.IsMap() ? key_path + ".type" : key_path,
+                         "unknown ssip law '" + kind +
+                             "' (quadrature, large_separation, small_gap, table, quadratic)");
+  }
+  return d;
+}
+
+}  // namespace sectio::io
