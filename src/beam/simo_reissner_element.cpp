@@ -484,6 +484,82 @@ void interpolate_n(const std::vector<Vec3>& x, const std::vector<Mat3>& R, doubl
   triad = ti.Lr * so3::exp<double>(psi);
 }
 
+// Generalized spin shape functions at xi (Crisfield & Jelenic 1999). With
+// Lambda(xi) = Lambda_r exp(S(Psi)), Psi = sum_k N_k Psi_k:
+//   dtheta(xi) = dtheta_r + Lambda_r T^{-1}(Psi) dPsi,
+//   dPsi_k = T(Psi_k) Lambda_r^T (dtheta_k - dtheta_r),
+//   dtheta_r = P_I dtheta_I + P_J dtheta_J,  P_J = Lambda_I A(phi) Lambda_I^T,
+//   A = 1/2 T^{-1}(phi/2) T(phi)  (from Lambda_r = Lambda_I exp(phi/2), phi = rv(L_I^T L_J)).
+// So spin_k = N_k C T(Psi_k) Lambda_r^T + (I - C D Lambda_r^T) P_k, C = Lambda_r T^{-1}(Psi),
+// D = sum_k N_k T(Psi_k), P_k = 0 except for the reference nodes I, J. A rigid rotation
+// (all dtheta_k equal) gives dtheta(xi) = dtheta_k, the check of this formula.
+template <int N, typename S>
+Eigen::Matrix<S, 3, 3 * N> spin_shape(const std::array<Mat3T<S>, N>& R, const double* Nv) {
+  const TriadInterpolation<N, S> ti(R);
+  constexpr int I = TriadInterpolation<N, S>::I, J = TriadInterpolation<N, S>::J;
+  Vec3T<S> Psi = Vec3T<S>::Zero();
+  for (int k = 0; k < N; ++k) Psi += S(Nv[k]) * ti.Psi[k];
+  const Mat3T<S> C = ti.Lr * so3::tangent_inverse<S>(Psi);
+  std::array<Mat3T<S>, N> Tk;
+  Mat3T<S> D = Mat3T<S>::Zero();
+  for (int k = 0; k < N; ++k) {
+    Tk[k] = so3::tangent<S>(ti.Psi[k]);
+    D += S(Nv[k]) * Tk[k];
+  }
+  const Mat3T<S> LrT = ti.Lr.transpose();
+  const Mat3T<S> Er = Mat3T<S>::Identity() - C * D * LrT;  // acts on dtheta_r
+  Eigen::Matrix<S, 3, 3 * N> spin;
+  for (int k = 0; k < N; ++k) spin.template middleCols<3>(3 * k) = S(Nv[k]) * C * Tk[k] * LrT;
+  if constexpr (I == J) {
+    spin.template middleCols<3>(3 * I) += Er;
+  } else {
+    const Vec3T<S> half = ti.phi * S(0.5);
+    const Mat3T<S> A = S(0.5) * so3::tangent_inverse<S>(half) * so3::tangent<S>(ti.phi);
+    const Mat3T<S> PJ = R[I] * A * R[I].transpose();
+    spin.template middleCols<3>(3 * I) += Er * (Mat3T<S>::Identity() - PJ);
+    spin.template middleCols<3>(3 * J) += Er * PJ;
+  }
+  return spin;
+}
+
+template <int N>
+SectionKinematics section_n(const std::vector<Vec3>& x, const std::vector<Mat3>& R, double xi) {
+  std::array<Vec3, N> xa;
+  std::array<Mat3, N> Ra;
+  to_arrays<N>(x, R, xa, Ra);
+  double Nv[kMaxNodes], dN[kMaxNodes];
+  lagrange(N, xi, Nv, dN);
+  SectionKinematics s;
+  s.xi = xi;
+  interpolate_n<N>(x, R, xi, s.position, s.triad);
+  s.N.assign(Nv, Nv + N);
+  s.spin = spin_shape<N, double>(Ra, Nv);
+  return s;
+}
+
+template <int N>
+Eigen::MatrixXd spin_stiffness_n(const std::vector<Vec3>& x, const std::vector<Mat3>& R,
+                                 double xi, const Vec3& m) {
+  std::array<Vec3, N> xa;
+  std::array<Mat3, N> Ra;
+  to_arrays<N>(x, R, xa, Ra);
+  double Nv[kMaxNodes], dN[kMaxNodes];
+  lagrange(N, xi, Nv, dN);
+  using Der = Eigen::Matrix<double, 3 * N, 1>;
+  using AD = Eigen::AutoDiffScalar<Der>;
+  std::array<Mat3T<AD>, N> Rd;
+  for (int k = 0; k < N; ++k) {
+    Vec3T<AD> w;
+    for (int a = 0; a < 3; ++a) w(a) = AD(0.0, 3 * N, 3 * k + a);
+    Rd[k] = so3::exp<AD>(w) * Ra[k].template cast<AD>();  // left multiplicative seed
+  }
+  const Eigen::Matrix<AD, 3, 3 * N> spin = spin_shape<N, AD>(Rd, Nv);
+  const Eigen::Matrix<AD, 3 * N, 1> g = spin.transpose() * m.template cast<AD>();
+  Eigen::MatrixXd G(3 * N, 3 * N);
+  for (int i = 0; i < 3 * N; ++i) G.row(i) = g(i).derivatives().transpose();
+  return G;
+}
+
 // Reference curvature K0 and strain Lambda0^T X0' at a point, from the same interpolation.
 template <int N>
 void reference_strains(const std::vector<Vec3>& X0, const std::vector<Mat3>& L0, Impl::Point& p) {
@@ -566,8 +642,7 @@ SimoReissnerElement::SimoReissnerElement(std::vector<Vec3> X0, std::vector<Mat3>
   impl_ = std::move(im);
 }
 
-// Reference tangent by forward AD of the residual kernel (tests and benchmarks; not in the
-// public header, users declare it): same data as the element built from these arguments.
+// Reference tangent by forward AD of the residual kernel (declared in the header).
 double residual_ad_tangent(const std::vector<Vec3>& X0, const std::vector<Mat3>& Lambda0,
                            const section::SectionStiffness& k, int gauss_points,
                            const std::vector<Vec3>& x, const std::vector<Mat3>& R,
@@ -614,6 +689,30 @@ Eigen::VectorXd SimoReissnerElement::line_load(const Vec3& q) const {
 void SimoReissnerElement::interpolate(const std::vector<Vec3>& x, const std::vector<Mat3>& R,
                                       double xi, Vec3& position, Mat3& triad) const {
   dispatch(impl_->n, [&](auto c) { interpolate_n<decltype(c)::value>(x, R, xi, position, triad); });
+}
+
+SectionKinematics SimoReissnerElement::section(const std::vector<Vec3>& x,
+                                               const std::vector<Mat3>& R, double xi) const {
+  return dispatch(impl_->n, [&](auto c) { return section_n<decltype(c)::value>(x, R, xi); });
+}
+
+Eigen::MatrixXd SimoReissnerElement::spin_stiffness(const std::vector<Vec3>& x,
+                                                    const std::vector<Mat3>& R, double xi,
+                                                    const Vec3& m) const {
+  return dispatch(impl_->n,
+                  [&](auto c) { return spin_stiffness_n<decltype(c)::value>(x, R, xi, m); });
+}
+
+void SimoReissnerElement::reference_section(double xi, Vec3& position, Mat3& triad) const {
+  interpolate(impl_->X0, impl_->L0, xi, position, triad);
+}
+
+double SimoReissnerElement::reference_jacobian(double xi) const {
+  double Nv[kMaxNodes], dN[kMaxNodes];
+  lagrange(impl_->n, xi, Nv, dN);
+  Vec3 Xp = Vec3::Zero();
+  for (int k = 0; k < impl_->n; ++k) Xp += dN[k] * impl_->X0[k];
+  return Xp.norm();
 }
 
 }  // namespace sectio::beam

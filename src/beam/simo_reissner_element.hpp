@@ -32,6 +32,19 @@ struct GaussPointOutput {
   Vec3 f, m;              // spatial stress resultants f = Lambda F, m = Lambda M
 };
 
+// A cross-section at element parameter xi (for interactions and couplings at any point):
+// its current centroid and triad and the generalized shape functions of its variations,
+//   delta r(xi)     = sum_k N_k delta r_k,
+//   delta theta(xi) = sum_k spin_k delta theta_k    (spatial spins, 3 x 3 block per node),
+// exact for the Crisfield–Jelenić interpolation (the spin blocks depend on the state).
+struct SectionKinematics {
+  double xi = 0;
+  Vec3 position;
+  Mat3 triad;
+  std::vector<double> N;                         // n Lagrange shape values
+  Eigen::Matrix<double, 3, Eigen::Dynamic> spin;  // 3 x 3n: [spin_0 ... spin_{n-1}]
+};
+
 class SimoReissnerElement {
  public:
   // X0, Lambda0: reference nodal positions and triads (n = 2..5 nodes);
@@ -63,6 +76,18 @@ class SimoReissnerElement {
   // length (moments part zero).
   Eigen::VectorXd line_load(const Vec3& q) const;
 
+  // Section kinematics at xi in [-1, 1] in the state (x, R); see SectionKinematics.
+  SectionKinematics section(const std::vector<Vec3>& x, const std::vector<Mat3>& R,
+                            double xi) const;
+  // Geometric stiffness of a moment m acting through the section at xi: the 3n x 3n matrix
+  // d(sum_k spin_k^T m)/d(delta theta_j) at fixed m (the variation of the generalized shape
+  // functions; forward AD of their closed form). Row/column blocks are node rotations.
+  Eigen::MatrixXd spin_stiffness(const std::vector<Vec3>& x, const std::vector<Mat3>& R,
+                                 double xi, const Vec3& m) const;
+  // Reference centroid and triad at xi, and the reference Jacobian |dX0/dxi| (ds = J dxi).
+  void reference_section(double xi, Vec3& position, Mat3& triad) const;
+  double reference_jacobian(double xi) const;
+
   // Current centerline position and triad at element parameter xi in [-1, 1]
   // (for output: smooth curves and triads between nodes).
   void interpolate(const std::vector<Vec3>& x, const std::vector<Mat3>& R, double xi,
@@ -72,5 +97,12 @@ class SimoReissnerElement {
   struct Impl;
   std::shared_ptr<const Impl> impl_;
 };
+
+// Reference tangent by forward-mode AD of the residual kernel (tests, benchmarks, and the
+// check of the analytic tangent): same data as the element built from the first arguments.
+double residual_ad_tangent(const std::vector<Vec3>& X0, const std::vector<Mat3>& Lambda0,
+                           const section::SectionStiffness& k, int gauss_points,
+                           const std::vector<Vec3>& x, const std::vector<Mat3>& R,
+                           Eigen::VectorXd& residual, Eigen::MatrixXd& tangent);
 
 }  // namespace sectio::beam

@@ -10,14 +10,6 @@
 #include "beam/simo_reissner_element.hpp"
 #include "so3/so3.hpp"
 
-namespace sectio::beam {
-// Reference implementation in simo_reissner_element.cpp (forward AD of the residual).
-double residual_ad_tangent(const std::vector<Vec3>& X0, const std::vector<Mat3>& Lambda0,
-                           const section::SectionStiffness& k, int gauss_points,
-                           const std::vector<Vec3>& x, const std::vector<Mat3>& R,
-                           Eigen::VectorXd& residual, Eigen::MatrixXd& tangent);
-}  // namespace sectio::beam
-
 namespace {
 
 using namespace sectio::beam;
