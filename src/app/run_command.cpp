@@ -80,7 +80,9 @@ nlohmann::json restart_json(const solve::StaticSolution& sol, const std::string&
           {"load_factor", sol.load_factor},
           {"step_size", sol.step_size},
           {"model_hash", model_hash},
-          {"nodes", nodes}};
+          {"nodes", nodes},
+          {"multipliers", std::vector<double>(sol.state.lambda.data(),
+                                              sol.state.lambda.data() + sol.state.lambda.size())}};
 }
 
 solve::RestartPoint read_restart(const std::string& path, const std::string& model_hash) {
@@ -108,6 +110,10 @@ solve::RestartPoint read_restart(const std::string& path, const std::string& mod
       p.state.x.emplace_back(n[0].get<double>(), n[1].get<double>(), n[2].get<double>());
       p.state.q.emplace_back(n[3].get<double>(), n[4].get<double>(), n[5].get<double>(),
                              n[6].get<double>());
+    }
+    if (r.contains("multipliers")) {
+      const auto m = r.at("multipliers").get<std::vector<double>>();
+      p.state.lambda = Eigen::Map<const Eigen::VectorXd>(m.data(), Eigen::Index(m.size()));
     }
     for (const auto& s : j.at("steps")) {
       model::StepRecord rec;

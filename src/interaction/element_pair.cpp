@@ -7,8 +7,7 @@
 
 namespace sectio::interaction {
 
-namespace {
-// Gauss–Legendre points on [-1, 1] (Newton on the Legendre polynomial; n <= 64).
+// Newton on the Legendre polynomial.
 void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w) {
   x.resize(n);
   w.resize(n);
@@ -30,6 +29,8 @@ void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w) {
     w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
   }
 }
+
+namespace {
 
 // Adds the spin stiffness of a summed moment m at a section to the rotation block of an
 // element's dofs starting at `offset`.

@@ -27,6 +27,9 @@ struct SamplePoint {
   double xi = 0, weight = 0, s = 0;
 };
 
+// Gauss–Legendre points and weights on [-1, 1], n in 1..64.
+void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w);
+
 // `segments` equal parameter segments of [-1, 1], `points` Gauss–Legendre points each;
 // s_start: reference arclength of the element start along its beam.
 std::vector<SamplePoint> element_rule(const beam::SimoReissnerElement& element, int points,

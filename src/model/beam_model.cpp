@@ -9,6 +9,8 @@
 #include <stdexcept>
 
 #include "beam/reference_curve.hpp"
+#include "model/couplings.hpp"
+#include "model/interactions.hpp"
 #include "so3/so3.hpp"
 
 namespace sectio::model {
@@ -24,7 +26,9 @@ std::string where_text(const SourceLocation& w) {
   return s.str();
 }
 
-section::SectionStiffness stiffness_of(const BeamDefinition& b) {
+}  // namespace
+
+section::SectionStiffness beam_stiffness(const BeamDefinition& b) {
   const SectionDefinition& d = b.section;
   section::SectionStiffness c;
   if (d.kind != SectionDefinition::Kind::Direct) {
@@ -57,6 +61,8 @@ section::SectionStiffness stiffness_of(const BeamDefinition& b) {
   }
   return c;
 }
+
+namespace {
 
 // Output only: half extents of the section along e2, e3 for drawing (VTU, renderer). A
 // section given by its stiffness alone is drawn as the ellipse with the same EA, EI2, EI3
@@ -100,7 +106,7 @@ BeamModel::BeamModel(const ModelDefinition& def) {
       throw ModelError(where_text(b.where) + "beam '" + b.name +
                        "': elements must be >= 1 and order in 1..4");
     }
-    const section::SectionStiffness c = stiffness_of(b);
+    const section::SectionStiffness c = beam_stiffness(b);
     std::unique_ptr<beam::ReferenceCurve> curve;
     try {
       curve = curve_of(b.geometry);
@@ -140,12 +146,30 @@ BeamModel::BeamModel(const ModelDefinition& def) {
         re.push_back(mesh.Lambda[local]);
       }
       const int gp = b.gauss_points > 0 ? b.gauss_points : b.order;
-      elements_.push_back(
-          ModelElement{beam::SimoReissnerElement(xe, re, c, gp), nodes, static_cast<int>(ib)});
+      elements_.push_back(ModelElement{beam::SimoReissnerElement(xe, re, c, gp), nodes,
+                                       static_cast<int>(ib), b.internal_elasticity});
     }
     beams_.push_back(part);
   }
   if (!(characteristic_length_ > 0)) characteristic_length_ = 1;
+
+  std::set<std::string> inames;
+  for (std::size_t i = 0; i < def.interactions.size(); ++i) {
+    InteractionDefinition d = def.interactions[i];
+    if (d.name.empty()) d.name = "interaction_" + std::to_string(i);
+    if (!inames.insert(d.name).second)
+      throw ModelError(where_text(d.where) + "duplicated interaction name '" + d.name + "'");
+    interactions_.emplace_back(d, beams_, elements_, def.beams);
+  }
+  std::set<std::string> cnames;
+  for (std::size_t i = 0; i < def.couplings.size(); ++i) {
+    CouplingDefinition d = def.couplings[i];
+    if (d.name.empty()) d.name = "coupling_" + std::to_string(i);
+    if (!cnames.insert(d.name).second)
+      throw ModelError(where_text(d.where) + "duplicated coupling name '" + d.name + "'");
+    couplings_.emplace_back(d, beams_, elements_, 6 * num_nodes() + num_multipliers_);
+    num_multipliers_ += couplings_.back().num_multipliers();
+  }
 
   constrained_.assign(num_dofs(), false);
   f_ext_ = Eigen::VectorXd::Zero(num_dofs());
@@ -207,7 +231,12 @@ int BeamModel::resolve(const NodeRef& ref) const {
   return 0;
 }
 
-NodalState BeamModel::reference_state() const { return NodalState{X_, Q0_}; }
+BeamModel::~BeamModel() = default;
+BeamModel::BeamModel(BeamModel&&) noexcept = default;
+
+NodalState BeamModel::reference_state() const {
+  return NodalState{X_, Q0_, Eigen::VectorXd::Zero(num_multipliers_)};
+}
 
 double BeamModel::assemble_internal(const NodalState& state, Eigen::VectorXd& f_int,
                                     const MatrixInserter* insert) const {
@@ -228,6 +257,11 @@ double BeamModel::assemble_internal(const NodalState& state, Eigen::VectorXd& f_
     for (std::size_t a = 0; a < n; ++a) {
       xe[a] = state.x[me.nodes[a]];
       re[a] = state.q[me.nodes[a]].toRotationMatrix();
+    }
+    if (!me.elastic) {
+      r[e].setZero(6 * n);
+      if (insert) k[e].setZero(6 * n, 6 * n);
+      continue;
     }
     energy[e] = me.element.residual(xe, re, r[e], insert ? &k[e] : nullptr);
   }
@@ -258,7 +292,39 @@ double BeamModel::assemble_internal(const NodalState& state, Eigen::VectorXd& f_
     }
     if (insert) (*insert)(dofs, k[e]);
   }
+  // Interactions and couplings: local systems over (possibly repeated) global dofs, added in
+  // a fixed order (threads inside each interaction do not change the bits).
+  auto add = [&](const interaction::LocalSystem& ls) {
+    for (std::size_t a = 0; a < ls.dofs.size(); ++a) f_int(ls.dofs[a]) += ls.residual(a);
+    if (insert) (*insert)(ls.dofs, ls.tangent);
+  };
+  for (const Interaction& in : interactions_) total += in.assemble(state, insert != nullptr, add, nullptr);
+  for (const Coupling& c : couplings_) total += c.assemble(state, insert != nullptr, add, nullptr);
   return total;
+}
+
+void BeamModel::interaction_output(const NodalState& state,
+                                   std::vector<InteractionRecord>& interactions,
+                                   std::vector<CouplingRecord>& couplings) const {
+  interactions.assign(interactions_.size(), {});
+  couplings.assign(couplings_.size(), {});
+  auto ignore = [](const interaction::LocalSystem&) {};
+  for (std::size_t i = 0; i < interactions_.size(); ++i)
+    interactions_[i].assemble(state, false, ignore, &interactions[i]);
+  for (std::size_t i = 0; i < couplings_.size(); ++i)
+    couplings_[i].assemble(state, false, ignore, &couplings[i]);
+}
+
+std::string BeamModel::describe_dof(int dof) const {
+  static const char* names[6] = {"ux", "uy", "uz", "rx", "ry", "rz"};
+  if (dof < num_nodal_dofs()) return describe_node(dof / 6) + " " + names[dof % 6];
+  int first = num_nodal_dofs();
+  for (const Coupling& c : couplings_) {
+    if (dof < first + c.num_multipliers())
+      return "coupling '" + c.name() + "' multiplier " + std::to_string(dof - first);
+    first += c.num_multipliers();
+  }
+  return "dof " + std::to_string(dof);
 }
 
 Eigen::VectorXd BeamModel::prescribed_increment(double lambda_old, double lambda_new) const {
@@ -273,6 +339,11 @@ void BeamModel::update(NodalState& state, const Eigen::VectorXd& dx, double scal
     state.x[a] += scale * dx.segment<3>(6 * a);
     const Eigen::Vector3d dtheta = scale * dx.segment<3>(6 * a + 3);
     if (dtheta.squaredNorm() > 0) state.q[a] = so3::update_spatial(state.q[a], dtheta);
+  }
+  const Eigen::Index nm = dx.size() - 6 * Eigen::Index(n);
+  if (nm > 0) {
+    if (state.lambda.size() != nm) state.lambda = Eigen::VectorXd::Zero(nm);
+    state.lambda += scale * dx.tail(nm);
   }
 }
 

@@ -16,6 +16,13 @@
 #include "model/run_result.hpp"
 
 namespace sectio::model {
+class Interaction;
+class Coupling;
+struct InteractionRecord;
+struct CouplingRecord;
+}  // namespace sectio::model
+
+namespace sectio::model {
 
 // Error in a model that passed the reader but cannot be built (a cross-reference that does
 // not resolve, a degenerate geometry). what() names the item and its source location.
@@ -23,6 +30,10 @@ class ModelError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// Section stiffness of a beam (from its shape and material, with the given overrides).
+// Throws ModelError naming the beam when a value is not positive and finite.
+section::SectionStiffness beam_stiffness(const BeamDefinition& b);
 
 struct BeamPart {
   std::string name;
@@ -38,12 +49,15 @@ struct ModelElement {
   beam::SimoReissnerElement element;
   std::vector<int> nodes;  // global node indices, in element order
   int beam = 0;
+  bool elastic = true;     // false: no elastic energy (BeamDefinition::internal_elasticity)
 };
 
-// Nodal state: position and triad (stored as a unit quaternion, updated multiplicatively).
+// State: nodal positions and triads (unit quaternions, updated multiplicatively) and the
+// Lagrange multipliers of the couplings (global dofs 6 * num_nodes ...).
 struct NodalState {
   std::vector<Eigen::Vector3d> x;
   std::vector<Eigen::Quaterniond> q;
+  Eigen::VectorXd lambda;
 };
 
 // Inserter: receives an element's global dof indices and its dense matrix block.
@@ -52,9 +66,14 @@ using MatrixInserter = std::function<void(const std::vector<int>& dofs, const Ei
 class BeamModel {
  public:
   explicit BeamModel(const ModelDefinition& definition);
+  ~BeamModel();
+  BeamModel(BeamModel&&) noexcept;
 
   int num_nodes() const { return static_cast<int>(X_.size()); }
-  int num_dofs() const { return 6 * num_nodes(); }
+  // Nodal dofs (6 per node) followed by the Lagrange multipliers of the couplings.
+  int num_dofs() const { return 6 * num_nodes() + num_multipliers_; }
+  int num_nodal_dofs() const { return 6 * num_nodes(); }
+  int num_multipliers() const { return num_multipliers_; }
   const std::vector<BeamPart>& beams() const { return beams_; }
   const std::vector<ModelElement>& elements() const { return elements_; }
   const std::vector<Eigen::Vector3d>& reference_positions() const { return X_; }
@@ -66,10 +85,20 @@ class BeamModel {
   // Initial state = reference configuration.
   NodalState reference_state() const;
 
-  // Internal force vector f_int (num_dofs) and, optionally, the tangent through `insert`.
-  // Returns the internal energy.
+  // Internal force vector f_int (num_dofs): elements, interactions (SSIPs) and couplings
+  // (the multiplier rows hold the constraint values), and, optionally, the tangent through
+  // `insert`. Returns the internal energy (elastic + interaction + penalty).
   double assemble_internal(const NodalState& state, Eigen::VectorXd& f_int,
                            const MatrixInserter* insert) const;
+
+  // Interaction and coupling output at a state (energies, loads at integration points,
+  // coupling forces and moments).
+  void interaction_output(const NodalState& state, std::vector<InteractionRecord>& interactions,
+                          std::vector<CouplingRecord>& couplings) const;
+  bool has_interactions() const { return !interactions_.empty() || !couplings_.empty(); }
+
+  // "beam 'b' node 3 ux" or "coupling 'c' multiplier 2" for a global dof.
+  std::string describe_dof(int dof) const;
 
   // External dead load vector at load factor 1 (nodal forces/moments, line loads).
   const Eigen::VectorXd& external_load() const { return f_ext_; }
@@ -110,6 +139,9 @@ class BeamModel {
   };
   std::vector<Prescribed> prescribed_;
   std::vector<int> supported_nodes_;
+  std::vector<Interaction> interactions_;
+  std::vector<Coupling> couplings_;
+  int num_multipliers_ = 0;
   Eigen::VectorXd f_ext_;
   double characteristic_length_ = 1;
 };

@@ -15,7 +15,6 @@
 namespace sectio::solve {
 namespace {
 
-const char* kDofNames[6] = {"ux", "uy", "uz", "rx", "ry", "rz"};
 
 std::string format(const char* fmt, double a) {
   char buf[64];
@@ -127,20 +126,30 @@ class Newton {
         return rep;
       }
       rep.residual = f_int - load;
-      Eigen::VectorXd r_free(nf), load_free(nf);
-      double reaction2 = 0;
+      // Force rows (nodal dofs) and constraint rows (Lagrange multipliers of couplings,
+      // whose residual is the constraint value, a length or an angle) are measured apart.
+      Eigen::VectorXd r_free(nf), load_free = Eigen::VectorXd::Zero(nf);
+      double reaction2 = 0, force2 = 0, constraint2 = 0;
+      const int nodal = model_.num_nodal_dofs();
       for (int g = 0; g < model_.num_dofs(); ++g) {
         const int f = map_.free_of_global[g];
         if (f >= 0) {
           r_free(f) = rep.residual(g);
-          load_free(f) = load(g);
+          if (g < nodal) {
+            load_free(f) = load(g);
+            force2 += rep.residual(g) * rep.residual(g);
+          } else {
+            constraint2 += rep.residual(g) * rep.residual(g);
+          }
         } else {
           reaction2 += rep.residual(g) * rep.residual(g);
         }
       }
-      // Scale: the applied load or the support reactions, whichever is larger.
+      // Scale: the applied load or the support reactions, whichever is larger; constraint
+      // values relative to the characteristic length.
       const double ref = std::max({load_free.norm(), std::sqrt(reaction2), 1e-300});
-      const double rnorm = r_free.norm() / ref;
+      const double rnorm = std::max(std::sqrt(force2) / ref,
+                                    std::sqrt(constraint2) / model_.characteristic_length());
       rep.residual_norms.push_back(rnorm);
       if (!std::isfinite(rnorm)) {
         rep.reason = "non-finite residual at iteration " + std::to_string(it);
@@ -184,7 +193,11 @@ class Newton {
       if (impose) dx = prescribed;
       impose = false;
       for (int f = 0; f < nf; ++f) dx(map_.global_of_free[f]) = dx_free(f);
-      last_increment = dx_free.norm() / model_.characteristic_length();
+      // Increment of the nodal dofs only (multipliers are forces, not lengths).
+      double dx2 = 0;
+      for (int f = 0; f < nf; ++f)
+        if (map_.global_of_free[f] < nodal) dx2 += dx_free(f) * dx_free(f);
+      last_increment = std::sqrt(dx2) / model_.characteristic_length();
       // The plain norm overflows for entries above ~1e154; only then take the scaled one,
       // so that a huge but finite increment reaches the element, which names itself.
       if (!std::isfinite(last_increment) && dx_free.allFinite())
@@ -205,7 +218,7 @@ class Newton {
     int shown = 0;
     for (int g = 0; g < v.size() && shown < 3; ++g) {
       if (std::isfinite(v(g))) continue;
-      s << (shown++ ? ", " : "") << model_.describe_node(g / 6) << " " << kDofNames[g % 6];
+      s << (shown++ ? ", " : "") << model_.describe_dof(g);
     }
     return s.str();
   }
@@ -227,7 +240,7 @@ class Newton {
     if (n == 0) return "none available (no finite residual was assembled in this step)";
     for (int i = 0; i < n; ++i) {
       if (i) s << ", ";
-      s << model_.describe_node(idx[i] / 6) << " " << kDofNames[idx[i] % 6] << " ("
+      s << model_.describe_dof(idx[i]) << " ("
         << format("%.3e", residual(idx[i])) << ")";
     }
     return s.str();
@@ -263,6 +276,11 @@ StaticSolution solve_static(const model::BeamModel& model, const StaticSolverOpt
         !(start->step_size > 0 && start->step_size <= nominal) || start->step < 0)
       throw std::invalid_argument("restart: load factor must be in [0, 1] and step size in (0, " +
                                   format("%.6g", nominal) + "]");
+    if (start->state.lambda.size() != model.num_multipliers())
+      throw std::invalid_argument("restart: the saved state has " +
+                                  std::to_string(start->state.lambda.size()) +
+                                  " coupling multipliers, the model " +
+                                  std::to_string(model.num_multipliers()));
     sol.state = start->state;
     lambda = start->load_factor;
     step = start->step_size;

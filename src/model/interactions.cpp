@@ -1,0 +1,486 @@
+#include "model/interactions.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "interaction/pair_search.hpp"
+#include "model/beam_model.hpp"
+#include "potential/quadratic_law.hpp"
+#include "so3/so3.hpp"
+
+namespace sectio::model {
+
+namespace {
+
+using interaction::LocalSystem;
+using interaction::PairTerm;
+using interaction::SamplePoint;
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+
+std::string where_text(const SourceLocation& w) {
+  if (w.file.empty()) return "";
+  std::ostringstream s;
+  s << w.file;
+  if (w.line > 0) s << ":" << w.line;
+  if (w.column > 0) s << ":" << w.column;
+  s << ": ";
+  return s.str();
+}
+
+// Reference arclength from xi = -1 to xi inside an element (8-point Gauss on [-1, xi]).
+double local_arclength(const beam::SimoReissnerElement& e, double xi) {
+  static const double gx[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
+                               -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
+                               0.7966664774136267,  0.9602898564975363};
+  static const double gw[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
+                               0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
+                               0.2223810344533745, 0.1012285362903763};
+  double L = 0;
+  const double h = 0.5 * (xi + 1.0);
+  for (int q = 0; q < 8; ++q) L += h * gw[q] * e.reference_jacobian(-1.0 + h * (gx[q] + 1.0));
+  return L;
+}
+
+double inverse_local_arclength(const beam::SimoReissnerElement& e, double s_local) {
+  const double L = e.reference_length();
+  double xi = std::clamp(-1.0 + 2.0 * s_local / L, -1.0, 1.0);
+  for (int it = 0; it < 30; ++it) {
+    const double f = local_arclength(e, xi) - s_local;
+    const double d = f / e.reference_jacobian(xi);
+    xi = std::clamp(xi - d, -1.0, 1.0);
+    if (std::abs(d) < 1e-14) break;
+  }
+  return xi;
+}
+
+section::CrossSection cross_section_of(const BeamDefinition& b, const std::optional<section::Shape>& shape,
+                                       double density) {
+  section::CrossSection c;
+  c.density.value = density;
+  if (shape) {
+    c.shape = *shape;
+    return c;
+  }
+  const SectionDefinition& d = b.section;
+  switch (d.kind) {
+    case SectionDefinition::Kind::Circle: c.shape = section::circle(d.radius); break;
+    case SectionDefinition::Kind::Annulus: c.shape = section::annulus(d.radius, d.inner_radius); break;
+    case SectionDefinition::Kind::Rectangle: c.shape = section::rectangle(d.width, d.height); break;
+    case SectionDefinition::Kind::Ellipse: c.shape = section::ellipse(d.a, d.b); break;
+    case SectionDefinition::Kind::Direct:
+      c.shape = section::circle(0);  // marker: no geometry
+      break;
+  }
+  return c;
+}
+
+bool needs_shape(potential::SsipDefinition::Kind k) {
+  using K = potential::SsipDefinition::Kind;
+  return k == K::Quadrature || k == K::LargeSeparation || k == K::SmallGap;
+}
+
+std::string section_signature(const section::CrossSection& c) {
+  std::ostringstream s;
+  s.precision(17);
+  s << int(c.shape.kind) << ' ' << c.shape.radius << ' ' << c.shape.inner_radius << ' '
+    << c.shape.a << ' ' << c.shape.b << ' ' << c.shape.width << ' ' << c.shape.height << ' '
+    << c.shape.points.size() << ' ' << c.density.value;
+  for (const auto& p : c.shape.points) s << ' ' << p.x() << ' ' << p.y();
+  return s.str();
+}
+
+}  // namespace
+
+std::vector<double> element_starts(const BeamPart& beam, const std::vector<ModelElement>& elements) {
+  std::vector<double> s(beam.num_elements + 1, 0.0);
+  for (int e = 0; e < beam.num_elements; ++e)
+    s[e + 1] = s[e] + elements[beam.first_element + e].element.reference_length();
+  return s;
+}
+
+SectionLocation locate_arclength(const BeamPart& beam, const std::vector<ModelElement>& elements,
+                                 double s) {
+  const std::vector<double> starts = element_starts(beam, elements);
+  s = std::clamp(s, 0.0, starts.back());
+  int e = int(std::upper_bound(starts.begin(), starts.end(), s) - starts.begin()) - 1;
+  e = std::clamp(e, 0, beam.num_elements - 1);
+  const auto& el = elements[beam.first_element + e].element;
+  return {beam.first_element + e, inverse_local_arclength(el, s - starts[e])};
+}
+
+struct Interaction::Impl {
+  InteractionDefinition def;
+  const std::vector<ModelElement>* elements = nullptr;
+  std::vector<std::string> beam_names;
+  std::vector<int> participants;             // global element indices taking part
+  std::vector<int> beam_of;                  // per global element
+  std::vector<std::vector<SamplePoint>> rule;  // per global element (participants only)
+  std::vector<std::vector<Vec3>> ref_x;      // reference sections at the rule points
+  std::vector<std::vector<Mat3>> ref_L;
+  std::map<std::pair<int, int>, std::shared_ptr<const potential::SsipLaw>> laws;  // beam pair
+  double cutoff = std::numeric_limits<double>::infinity();
+
+  // Within one beam with a range: the section pairs are fixed in the reference
+  // configuration (s1 < s2 <= s1 + range), grouped by element pair.
+  struct Group {
+    int ea = 0, eb = 0;
+    std::vector<double> xa, xb;
+    std::vector<PairTerm> terms;
+  };
+  std::vector<Group> fixed_groups;
+  bool ranged = false;
+
+  const potential::SsipLaw& law(int ba, int bb) const { return *laws.at({ba, bb}); }
+  void offset(PairTerm& t, const Vec3& Xa, const Mat3& La, const Vec3& Xb, const Mat3& Lb) const {
+    t.offset = true;
+    t.R0 = La.transpose() * (Xb - Xa);
+    t.Psi0 = so3::log<double>(Mat3(La.transpose() * Lb));
+  }
+  void build_ranged(const BeamPart& part);
+};
+
+void Interaction::Impl::build_ranged(const BeamPart& part) {
+  const auto& els = *elements;
+  const std::vector<double> starts = element_starts(part, els);
+  const double L = starts.back();
+  std::map<std::pair<int, int>, int> index;
+  std::vector<double> gx, gw;
+  interaction::gauss_legendre(def.points, gx, gw);
+  for (double& x : gx) x = 0.5 * (x + 1.0);  // on [0, 1]
+  for (double& w : gw) w *= 0.5;
+  for (int e = 0; e < part.num_elements; ++e) {
+    const int ea = part.first_element + e;
+    for (const SamplePoint& p : rule[ea]) {
+      const double s1 = p.s, s_end = std::min(L, s1 + def.range);
+      // Split the window (s1, s_end] at element boundaries.
+      double lo = s1;
+      while (lo < s_end - 1e-14 * L) {
+        int eb = int(std::upper_bound(starts.begin(), starts.end(), lo + 1e-14 * L) - starts.begin()) - 1;
+        eb = std::clamp(eb, 0, part.num_elements - 1);
+        const double hi = std::min(s_end, starts[eb + 1]);
+        const int geb = part.first_element + eb;
+        const auto& elb = els[geb].element;
+        auto [it, fresh] = index.try_emplace({ea, geb}, int(fixed_groups.size()));
+        if (fresh) fixed_groups.push_back(Group{ea, geb, {}, {}, {}});
+        Group& g = fixed_groups[it->second];
+        // sample of a: reuse if already present
+        int ia = -1;
+        for (std::size_t k = 0; k < g.xa.size(); ++k)
+          if (g.xa[k] == p.xi) ia = int(k);
+        if (ia < 0) {
+          ia = int(g.xa.size());
+          g.xa.push_back(p.xi);
+        }
+        Vec3 Xa;
+        Mat3 La;
+        els[ea].element.reference_section(p.xi, Xa, La);
+        for (std::size_t q = 0; q < gx.size(); ++q) {
+          const double s2 = lo + (hi - lo) * gx[q];
+          const double xib = inverse_local_arclength(elb, s2 - starts[eb]);
+          PairTerm t;
+          t.i = ia;
+          t.j = int(g.xb.size());
+          t.weight = p.weight * (hi - lo) * gw[q];
+          g.xb.push_back(xib);
+          Vec3 Xb;
+          Mat3 Lb;
+          elb.reference_section(xib, Xb, Lb);
+          if (def.reference_offset) offset(t, Xa, La, Xb, Lb);
+          g.terms.push_back(t);
+        }
+        lo = hi;
+      }
+    }
+  }
+}
+
+Interaction::Interaction(const InteractionDefinition& d, const std::vector<BeamPart>& beams,
+                         const std::vector<ModelElement>& elements,
+                         const std::vector<BeamDefinition>& beam_definitions)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& im = *impl_;
+  im.def = d;
+  im.elements = &elements;
+  const std::string where = where_text(d.where) + "interaction '" + d.name + "': ";
+  auto find = [&](const std::string& name) {
+    for (std::size_t b = 0; b < beams.size(); ++b)
+      if (beams[b].name == name) return int(b);
+    throw ModelError(where + "no beam named '" + name + "'");
+  };
+  std::vector<int> beam_ids;
+  switch (d.pairs) {
+    case InteractionDefinition::Pairs::Between: {
+      const int a = find(d.beam_a), b = find(d.beam_b);
+      if (a == b) throw ModelError(where + "between needs two different beams (use within)");
+      beam_ids = {a, b};
+      break;
+    }
+    case InteractionDefinition::Pairs::All:
+      for (std::size_t b = 0; b < beams.size(); ++b) beam_ids.push_back(int(b));
+      break;
+    case InteractionDefinition::Pairs::Within: beam_ids = {find(d.beam_a)}; break;
+  }
+  if (d.points < 1 || d.points > 32 || d.segments < 1 || d.segments > 64)
+    throw ModelError(where + "points must be in 1..32 and segments in 1..64");
+  for (const auto& b : beams) im.beam_names.push_back(b.name);
+  im.beam_of.assign(elements.size(), -1);
+  im.rule.resize(elements.size());
+  im.ref_x.resize(elements.size());
+  im.ref_L.resize(elements.size());
+  for (int b : beam_ids) {
+    const BeamPart& part = beams[b];
+    const std::vector<double> starts = element_starts(part, elements);
+    for (int e = 0; e < part.num_elements; ++e) {
+      const int ge = part.first_element + e;
+      im.participants.push_back(ge);
+      im.beam_of[ge] = b;
+      im.rule[ge] = interaction::element_rule(elements[ge].element, d.points, d.segments, starts[e]);
+      for (const auto& p : im.rule[ge]) {
+        Vec3 X;
+        Mat3 L;
+        elements[ge].element.reference_section(p.xi, X, L);
+        im.ref_x[ge].push_back(X);
+        im.ref_L[ge].push_back(L);
+      }
+    }
+  }
+  // Laws per ordered beam pair, built once per distinct pair of sections.
+  std::map<std::string, std::shared_ptr<const potential::SsipLaw>> cache;
+  auto make = [&](int ba, int bb) {
+    const BeamDefinition& da = beam_definitions[ba];
+    const BeamDefinition& db = beam_definitions[bb];
+    potential::SsipDefinition sd = d.ssip;
+    if (d.elastic_limit) {
+      if (!(d.range > 0)) throw ModelError(where + "elastic_limit needs a range > 0");
+      const section::SectionStiffness c = beam_stiffness(da);
+      // Each unordered section pair once, s2 in (s1, s1 + range]: with pi = 1/2 q.C q and
+      // q ~ (Gamma, Omega) s~ (eqs. 59, 60), int_0^range pi ds~ = C range^3 / 6 (Gamma, Omega)^2,
+      // equal to the stored energy 1/2 C_F Gamma^2 + 1/2 C_M Omega^2 (eq. 19) for
+      // C = 3/range^3 C_F (the paper's integral over both orderings, eq. 58, halves this).
+      const double f = 3.0 / (d.range * d.range * d.range);
+      sd.kind = potential::SsipDefinition::Kind::Quadratic;
+      sd.C_R = f * Vec3(c.EA, c.GA2, c.GA3).asDiagonal();
+      sd.C_Psi = f * Vec3(c.GIT, c.EI2, c.EI3).asDiagonal();
+    }
+    const section::CrossSection sa = cross_section_of(da, d.shape_a, d.density_a);
+    const section::CrossSection sb = cross_section_of(db, d.pairs == InteractionDefinition::Pairs::Within ? d.shape_a : d.shape_b,
+                                                      d.pairs == InteractionDefinition::Pairs::Within ? d.density_a : d.density_b);
+    if (needs_shape(sd.kind)) {
+      for (const auto* bd : {&da, &db})
+        if (bd->section.kind == SectionDefinition::Kind::Direct && !d.shape_a && !d.shape_b)
+          throw ModelError(where + "beam '" + bd->name +
+                           "' has a stiffness-only section: a molecular law needs its shape "
+                           "(give `section:` in the interaction)");
+    }
+    const std::string key = section_signature(sa) + "|" + section_signature(sb) + "|" +
+                            std::to_string(d.elastic_limit ? ba : -1);
+    auto it = cache.find(key);
+    if (it == cache.end()) {
+      try {
+        it = cache.emplace(key, potential::make_ssip_law(sd, sa, sb)).first;
+      } catch (const std::exception& e) {
+        throw ModelError(where + e.what());
+      }
+    }
+    im.laws[{ba, bb}] = it->second;
+  };
+  if (d.pairs == InteractionDefinition::Pairs::Within) {
+    make(beam_ids[0], beam_ids[0]);
+  } else {
+    for (std::size_t i = 0; i < beam_ids.size(); ++i)
+      for (std::size_t j = i + 1; j < beam_ids.size(); ++j) make(beam_ids[i], beam_ids[j]);
+  }
+  double law_cutoff = std::numeric_limits<double>::infinity();
+  for (const auto& [k, l] : im.laws) law_cutoff = std::min(law_cutoff, l->cutoff());
+  im.cutoff = d.cutoff > 0 ? d.cutoff : law_cutoff;
+  if (d.pairs == InteractionDefinition::Pairs::Within && d.range > 0) {
+    im.ranged = true;
+    im.build_ranged(beams[beam_ids[0]]);
+  }
+}
+
+Interaction::~Interaction() = default;
+Interaction::Interaction(Interaction&&) noexcept = default;
+
+const std::string& Interaction::name() const { return impl_->def.name; }
+
+double Interaction::assemble(const NodalState& state, bool want_tangent,
+                             const std::function<void(const LocalSystem&)>& add,
+                             InteractionRecord* record) const {
+  const Impl& im = *impl_;
+  const auto& els = *im.elements;
+  auto view_of = [&](int ge) {
+    interaction::ElementView v;
+    v.element = &els[ge].element;
+    for (int n : els[ge].nodes) {
+      v.x.push_back(state.x[n]);
+      v.R.push_back(state.q[n].toRotationMatrix());
+    }
+    return v;
+  };
+  auto dofs_of = [&](int ea, int eb) {
+    std::vector<int> dofs;
+    for (int ge : {ea, eb})
+      for (int n : els[ge].nodes)
+        for (int c = 0; c < 6; ++c) dofs.push_back(6 * n + c);
+    return dofs;
+  };
+
+  struct Task {
+    int ea, eb;
+    std::vector<double> xa, xb;      // ranged groups only
+    const std::vector<PairTerm>* terms = nullptr;
+    std::vector<PairTerm> own_terms;
+  };
+  std::vector<Task> tasks;
+  const int np = int(im.participants.size());
+  std::vector<interaction::ElementView> views(els.size());
+  std::vector<std::vector<beam::SectionKinematics>> kin(els.size());
+  if (im.ranged) {
+    for (const auto& g : im.fixed_groups) {
+      Task t{g.ea, g.eb, g.xa, g.xb, &g.terms, {}};
+      tasks.push_back(std::move(t));
+    }
+#pragma omp parallel for schedule(static) if (np >= 32)
+    for (int k = 0; k < np; ++k) views[im.participants[k]] = view_of(im.participants[k]);
+  } else {
+#pragma omp parallel for schedule(static) if (np >= 32)
+    for (int k = 0; k < np; ++k) {
+      const int ge = im.participants[k];
+      views[ge] = view_of(ge);
+      for (const auto& p : im.rule[ge])
+        kin[ge].push_back(els[ge].element.section(views[ge].x, views[ge].R, p.xi));
+    }
+    // Pair search on boxes around the sample points, enlarged by half the cutoff: two
+    // sections closer than the cutoff lie in overlapping boxes.
+    std::vector<std::pair<int, int>> pairs;
+    const bool within = im.def.pairs == InteractionDefinition::Pairs::Within;
+    if (std::isfinite(im.cutoff)) {
+      std::vector<interaction::Box> boxes(np);
+      for (int k = 0; k < np; ++k) {
+        std::vector<Vec3> pts;
+        for (const auto& s : kin[im.participants[k]]) pts.push_back(s.position);
+        boxes[k] = interaction::bounding_box(pts, 0.5 * im.cutoff);
+      }
+      pairs = interaction::overlapping_pairs(boxes, [&](int i, int j) {
+        return !within && im.beam_of[im.participants[i]] == im.beam_of[im.participants[j]];
+      });
+    } else {
+      for (int i = 0; i < np; ++i)
+        for (int j = i + 1; j < np; ++j)
+          if (within || im.beam_of[im.participants[i]] != im.beam_of[im.participants[j]])
+            pairs.emplace_back(i, j);
+    }
+    if (within)
+      for (int i = 0; i < np; ++i) pairs.emplace_back(i, i);
+    std::sort(pairs.begin(), pairs.end());
+    for (const auto& [i, j] : pairs) {
+      int ea = im.participants[i], eb = im.participants[j];
+      // Section 1 on the first beam of the interaction (between: [a, b]) or the lower index.
+      if (im.beam_of[ea] > im.beam_of[eb]) std::swap(ea, eb);
+      Task t{ea, eb, {}, {}, nullptr, {}};
+      const auto& ra = im.rule[ea];
+      const auto& rb = im.rule[eb];
+      for (int p = 0; p < int(ra.size()); ++p)
+        for (int q = (ea == eb ? p + 1 : 0); q < int(rb.size()); ++q) {
+          if (within && std::abs(ra[p].s - rb[q].s) < im.def.exclusion) continue;
+          PairTerm pt;
+          pt.i = p;
+          pt.j = q;
+          pt.weight = ra[p].weight * rb[q].weight;
+          if (im.def.reference_offset)
+            im.offset(pt, im.ref_x[ea][p], im.ref_L[ea][p], im.ref_x[eb][q], im.ref_L[eb][q]);
+          t.own_terms.push_back(pt);
+        }
+      if (!t.own_terms.empty()) tasks.push_back(std::move(t));
+    }
+  }
+
+  const int nt = int(tasks.size());
+  std::vector<LocalSystem> out(nt);
+  std::vector<interaction::PairIntegration> info(nt);
+  std::vector<std::vector<interaction::SampleLoad>> la(record && !im.ranged ? nt : 0),
+      lb(record && !im.ranged ? nt : 0);
+#pragma omp parallel for schedule(dynamic, 4) if (nt >= 16)
+  for (int k = 0; k < nt; ++k) {
+    Task& t = tasks[k];
+    const auto& terms = t.terms ? *t.terms : t.own_terms;
+    std::vector<beam::SectionKinematics> ka_local, kb_local;
+    const std::vector<beam::SectionKinematics>* ka = &kin[t.ea];
+    const std::vector<beam::SectionKinematics>* kb = &kin[t.eb];
+    if (im.ranged) {
+      for (double xi : t.xa) ka_local.push_back(els[t.ea].element.section(views[t.ea].x, views[t.ea].R, xi));
+      for (double xi : t.xb) kb_local.push_back(els[t.eb].element.section(views[t.eb].x, views[t.eb].R, xi));
+      ka = &ka_local;
+      kb = &kb_local;
+    }
+    if (!la.empty()) {
+      la[k].assign(ka->size(), {});
+      lb[k].assign(kb->size(), {});
+    }
+    info[k] = interaction::integrate_pairs(im.law(im.beam_of[t.ea], im.beam_of[t.eb]), views[t.ea],
+                                           *ka, views[t.eb], *kb, terms, im.cutoff, want_tangent,
+                                           out[k], la.empty() ? nullptr : &la[k],
+                                           la.empty() ? nullptr : &lb[k]);
+    out[k].dofs = dofs_of(t.ea, t.eb);
+  }
+  double energy = 0;
+  for (int k = 0; k < nt; ++k) {
+    if (!out[k].residual.allFinite() || !std::isfinite(out[k].energy) ||
+        (want_tangent && !out[k].tangent.allFinite()))
+      throw std::domain_error("non-finite interaction '" + im.def.name + "' between beam '" +
+                              im.beam_names[im.beam_of[tasks[k].ea]] + "' and beam '" +
+                              im.beam_names[im.beam_of[tasks[k].eb]] +
+                              "' (sections too close for the law? see regularization)");
+    energy += out[k].energy;
+    add(out[k]);
+  }
+  if (record) {
+    record->name = im.def.name;
+    record->energy = energy;
+    record->element_pairs = nt;
+    record->section_pairs = 0;
+    for (const auto& i : info) record->section_pairs += i.evaluated;
+    record->points.clear();
+    record->forces.clear();
+    record->moments.clear();
+    record->energies.clear();
+    record->beams.clear();
+    if (!im.ranged) {
+      // Sum the per-task loads per (element, sample) and divide by the sample's own weight.
+      std::map<int, std::vector<interaction::SampleLoad>> sum;
+      for (int k = 0; k < nt; ++k) {
+        for (int side = 0; side < 2; ++side) {
+          const int ge = side ? tasks[k].eb : tasks[k].ea;
+          auto& acc = sum[ge];
+          acc.resize(im.rule[ge].size());
+          const auto& src = side ? lb[k] : la[k];
+          for (std::size_t p = 0; p < src.size(); ++p) {
+            acc[p].energy += src[p].energy;
+            acc[p].force += src[p].force;
+            acc[p].moment += src[p].moment;
+          }
+        }
+      }
+      for (int ge : im.participants) {
+        const auto it = sum.find(ge);
+        for (std::size_t p = 0; p < im.rule[ge].size(); ++p) {
+          const double w = im.rule[ge][p].weight;
+          const interaction::SampleLoad l = it == sum.end() ? interaction::SampleLoad{} : it->second[p];
+          record->points.push_back(kin[ge][p].position);
+          record->energies.push_back(l.energy / w);
+          record->forces.push_back(l.force / w);
+          record->moments.push_back(l.moment / w);
+          record->beams.push_back(im.beam_names[im.beam_of[ge]]);
+        }
+      }
+    }
+  }
+  return energy;
+}
+
+}  // namespace sectio::model
