@@ -248,7 +248,8 @@ potential::MoleculePotential read_molecule_potential(const YAML::Node& node,
 // The `ssip` value (docs/section-file.md, "SSIP law"):
 //   quadrature (default)      eq. (23) by cross-section quadrature, any sections and Phi
 //   large_separation          closed form, homogeneous circles/annuli, Phi = k x^-m
-//   small_gap                 closed form, homogeneous circles, Phi = k x^-6 (vdW)
+//   small_gap                 closed form, homogeneous circles, sums of k x^-m (m > 3.5)
+//                             and Lennard-Jones; optional g_reg, regularization
 //   table                     a tabulated law saved earlier with --table (key `file`)
 //   quadratic                 eq. (63) with given C_R, C_Psi
 potential::SsipDefinition read_ssip_choice(const YAML::Node& n, const std::string& key_path,
@@ -281,6 +282,22 @@ potential::SsipDefinition read_ssip_choice(const YAML::Node& n, const std::strin
       std::filesystem::path fp(sr.text("file"));
       if (fp.is_relative()) fp = std::filesystem::path(base_folder) / fp;
       d.table_file = fp.string();
+    } else if (kind == "small_gap") {
+      // Near-contact regularization (docs/section-file.md, "Regularization near contact").
+      sr.only({"type", "g_reg", "regularization"});
+      using RK = potential::GapRegularization::Kind;
+      if (sr.has("g_reg")) {
+        d.regularization.g_reg = sr.positive("g_reg");
+        d.regularization.kind = RK::LinearForce;
+      }
+      if (sr.has("regularization")) {
+        const std::string how = sr.text("regularization");
+        if (how != "constant_force" && how != "linear_force")
+          sr.fail("regularization",
+                  "unknown regularization '" + how + "' (constant_force, linear_force)");
+        if (!sr.has("g_reg")) sr.fail("regularization", "needs g_reg, the gap where it starts");
+        d.regularization.kind = how == "constant_force" ? RK::ConstantForce : RK::LinearForce;
+      }
     } else if (kind == "quadratic") {
       sr.only({"type", "C_R", "C_Psi"});
       d.C_R = read_tensor(sr, "C_R");

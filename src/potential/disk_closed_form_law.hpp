@@ -24,12 +24,35 @@
 //   pi = k rho1 rho2 2 pi/(m-2)^2 sqrt(2 R1 R2/(R1+R2)) C_m g^(3.5-m),
 //   C_m = Gamma(m-3.5) Gamma((m-1)/2) / (Gamma(m-2) Gamma(m/2-1))   (C_6 = 3 pi/32).
 // For m = 6: 2 pi/16 * 3 pi/32 = 3 pi^2/256, identical to ours (prefactor and exponent -5/2);
-// tests/molecular/test_section_command.cpp checks the two against each other and
-// test_disk_closed_form.cpp both against an independent resolved disk-disk integral.
+// tests/molecular/test_section_command.cpp checks the two against each other, and
+// tests/molecular/test_disk_closed_form.cpp (m = 6) and tests/potential/test_disk_closed_form.cpp
+// (m = 4.5, 6, 9, 12: error first order in g/R) against independent resolved disk integrals.
 // Integrating the same local kernel also over the axial offset s reproduces the
 // Derjaguin cylinder-cylinder law V/L = k rho1 rho2 pi^2/(12 sqrt 2) sqrt(R_eff) g^-3/2
 // (Hamaker A = -pi^2 k rho1 rho2), which checks the chain of integrals.
+// DiskSmallGapLaw codes the published law for any m > 3.5 and for sums of such terms, the
+// law being linear in Phi: Lennard-Jones 4 eps ((sigma/x)^12 - (sigma/x)^6) is the two terms
+// (k, m) = (4 eps sigma^12, 12) and (-4 eps sigma^6, 6).
+//
+// Regularization near contact (GapRegularization, optional). pi ~ g^(3.5-m) is singular at
+// contact; a Newton step that overshoots into g <= 0 would leave the law's domain. Below g_reg
+// (Grill, Wall & Meier 2020; 4C's REGULARIZATION_TYPE linear_extrapolation /
+// constant_extrapolation below REGULARIZATION_SEPARATION) pi is continued from
+// g_reg by its Taylor polynomial in g:
+//   constant force:  pi = p + p' (g - g_reg)                        (C1 at g_reg)
+//   linear force:    pi = p + p' (g - g_reg) + p''/2 (g - g_reg)^2    (C2 at g_reg)
+// with p, p', p'' the law and its g-derivatives at g_reg. Defined for every g, also g <= 0.
+// The law depends on d = |R21| through g = d - R1 - R2; pi(d) has a cone point at R21 = 0
+// (its d-slope is not zero there), where the force direction R21/d is undefined. So that
+// every value, force and Hessian stays finite and smooth, pi is continued below the core
+// distance d_core = 0.01 (R1 + R2) (centroids almost coincident: the sections overlap
+// nearly fully) as a quadratic polynomial in s = d^2 matching pi, dpi/ds and d2pi/ds2 at
+// d_core, as x_reg does for molecules (molecule_potential.hpp): C2 in R21, zero force at
+// R21 = 0. Without a regularization g <= 0 throws std::domain_error.
+#include <vector>
+
 #include "potential/molecular_law.hpp"
+#include "potential/ssip_factory.hpp"
 #include "potential/ssip_law.hpp"
 
 namespace sectio::potential {
@@ -37,8 +60,8 @@ namespace sectio::potential {
 class DiskLargeSeparationLaw : public SsipLaw {
  public:
   // beta_i = integral of |xi|^2 dA / (2 A_i); area_i, rho_i as in eq. (23).
-  DiskLargeSeparationLaw(double k, double m, double rho1, double area1, double beta1,
-                         double rho2, double area2, double beta2, int terms = 2);
+  DiskLargeSeparationLaw(double k, double m, double rho1, double area1, double beta1, double rho2,
+                         double area2, double beta2, int terms = 2);
   static DiskLargeSeparationLaw from_sections(const section::CrossSection& s1,
                                               const section::CrossSection& s2,
                                               const MoleculePotential& phi, int terms = 2);
@@ -50,16 +73,58 @@ class DiskLargeSeparationLaw : public SsipLaw {
   int terms_;
 };
 
-class DiskSmallGapVdwLaw : public SsipLaw {
+class DiskSmallGapLaw : public SsipLaw {
  public:
-  DiskSmallGapVdwLaw(double k, double rho1, double radius1, double rho2, double radius2);
-  static double prefactor(double k, double rho1, double radius1, double rho2, double radius2);
-  std::string name() const override { return "disk_small_gap_vdw"; }
+  struct Term {  // molecule potential k x^-m
+    double k = 0, m = 0;
+  };
+  // The power terms of phi, Lennard-Jones split into m = 12 and m = 6; throws
+  // std::invalid_argument for a Debye or soft exponential term or a power m <= 3.5.
+  static std::vector<Term> power_terms(const MoleculePotential& phi);
+  // Throws std::invalid_argument for m <= 3.5, radii <= 0, or a regularization without
+  // a finite g_reg > 0.
+  DiskSmallGapLaw(const std::vector<Term>& terms, double rho1, double radius1, double rho2,
+                  double radius2, const GapRegularization& regularization = {});
+  // c in pi = c g^(3.5-m) for one term (m = 6: k rho1 rho2 (3 pi^2/256) sqrt(2 R_eff)).
+  static double prefactor(double k, double m, double rho1, double radius1, double rho2,
+                          double radius2);
+  static double gamma_factor(double m);  // C_m above
+  std::string name() const override { return "disk_small_gap"; }
   // Depends on d = |R21| only (orientation effects are outside its range of validity).
   LawValue evaluate(const Vec3& R21, const Vec3& Psi21, bool want_hessian) const override;
 
+  struct GapValue {
+    double pi = 0, d1 = 0, d2 = 0;  // pi and its first two derivatives in g (or in d)
+  };
+  // pi(g) with the gap regularization (no core); throws std::domain_error for g <= 0
+  // without a regularization.
+  GapValue of_gap(double g) const;
+  // pi(d) as evaluate uses it, core included; d >= 0.
+  GapValue of_distance(double d) const;
+  const GapRegularization& regularization() const { return reg_; }
+  double core_distance() const { return d_core_; }
+  double radius_sum() const { return Rsum_; }
+
  private:
-  double C_, Rsum_;
+  GapValue unregularized(double g) const;
+  struct Power {
+    double c, e;  // c g^e
+  };
+  std::vector<Power> powers_;
+  double Rsum_;
+  GapRegularization reg_;
+  GapValue at_reg_;                  // pi, pi', pi'' at g_reg
+  double d_core_ = 0;                // with a regularization
+  double P0_ = 0, P1_ = 0, P2_ = 0;  // core polynomial in s = d^2
+};
+
+// The m = 6 (van der Waals) case under its historical name.
+class DiskSmallGapVdwLaw : public DiskSmallGapLaw {
+ public:
+  DiskSmallGapVdwLaw(double k, double rho1, double radius1, double rho2, double radius2,
+                     const GapRegularization& regularization = {});
+  static double prefactor(double k, double rho1, double radius1, double rho2, double radius2);
+  std::string name() const override { return "disk_small_gap_vdw"; }
 };
 
 }  // namespace sectio::potential

@@ -1,5 +1,8 @@
 #include "potential/ssip_factory.hpp"
 
+#include <cmath>
+#include <vector>
+
 #include "potential/disk_closed_form_law.hpp"
 #include "potential/molecular_law.hpp"
 #include "potential/quadratic_law.hpp"
@@ -21,6 +24,10 @@ std::shared_ptr<const SsipLaw> make_ssip_law(const SsipDefinition& def,
                                              const section::CrossSection& s2) {
   using Kind = SsipDefinition::Kind;
   const MoleculePotential& phi = def.potential;
+  if (def.kind != Kind::SmallGap && def.regularization.kind != GapRegularization::Kind::None)
+    throw SsipDefinitionError(
+        "a gap regularization (g_reg) belongs to small_gap only; molecular laws are "
+        "regularized by x_reg");
   switch (def.kind) {
     case Kind::Quadrature:
       return std::make_shared<MolecularLaw>(s1, s2, phi, def.resolution);
@@ -40,26 +47,41 @@ std::shared_ptr<const SsipLaw> make_ssip_law(const SsipDefinition& def,
     case Kind::SmallGap:
       break;
   }
-  const std::string name = def.kind == Kind::LargeSeparation ? "large_separation" : "small_gap";
-  double k = 0, m = 0;
-  if (!phi.single_power(k, m))
-    throw SsipDefinitionError(name +
-                              " needs a single power law {type: power, k, m} "
-                              "(coulomb and steric count) without a sum");
-  if (phi.regularization() > 0)
-    throw SsipDefinitionError(name + ": x_reg has no meaning for a closed-form law");
   if (def.kind == Kind::LargeSeparation) {
+    double k = 0, m = 0;
+    if (!phi.single_power(k, m))
+      throw SsipDefinitionError(
+          "large_separation needs a single power law {type: power, k, m} "
+          "(coulomb and steric count) without a sum");
+    if (phi.regularization() > 0)
+      throw SsipDefinitionError("large_separation: x_reg has no meaning for a closed-form law");
     if (!homogeneous_circle(s1, true) || !homogeneous_circle(s2, true))
       throw SsipDefinitionError(
           "large_separation needs homogeneous circular sections (circle or annulus)");
     return std::make_shared<DiskLargeSeparationLaw>(
         DiskLargeSeparationLaw::from_sections(s1, s2, phi, def.terms));
   }
+  // small_gap: any sum of power terms with m > 3.5 and Lennard-Jones terms.
+  std::vector<DiskSmallGapLaw::Term> terms;
+  try {
+    terms = DiskSmallGapLaw::power_terms(phi);
+  } catch (const std::invalid_argument& e) {
+    throw SsipDefinitionError(std::string("small_gap: ") + e.what());
+  }
+  if (phi.regularization() > 0)
+    throw SsipDefinitionError(
+        "small_gap: x_reg has no meaning for a closed-form law (its near-contact "
+        "regularization is g_reg)");
   if (!homogeneous_circle(s1, false) || !homogeneous_circle(s2, false))
     throw SsipDefinitionError("small_gap needs homogeneous circles (no annulus)");
-  if (m != 6) throw SsipDefinitionError("small_gap is the van der Waals law: needs m = 6");
-  return std::make_shared<DiskSmallGapVdwLaw>(k, s1.density.value, s1.shape.radius,
-                                              s2.density.value, s2.shape.radius);
+  const GapRegularization& reg = def.regularization;
+  if (reg.kind != GapRegularization::Kind::None && !(reg.g_reg > 0 && std::isfinite(reg.g_reg)))
+    throw SsipDefinitionError("small_gap: g_reg must be a finite number > 0");
+  const double rho1 = s1.density.value, rho2 = s2.density.value;
+  const double R1 = s1.shape.radius, R2 = s2.shape.radius;
+  if (terms.size() == 1 && terms[0].m == 6)  // van der Waals, under its own name
+    return std::make_shared<DiskSmallGapVdwLaw>(terms[0].k, rho1, R1, rho2, R2, reg);
+  return std::make_shared<DiskSmallGapLaw>(terms, rho1, R1, rho2, R2, reg);
 }
 
 }  // namespace sectio::potential
