@@ -1,0 +1,63 @@
+#pragma once
+// Path following by the arc-length method: the load factor lambda becomes an unknown and
+// each step advances a fixed distance Delta s along the equilibrium path in (u, lambda)
+// space (Riks; Crisfield's spherical constraint), so that limit points in load or in
+// prescribed displacement (snap-through, snap-back, e.g. the snap-off of an adhering fiber)
+// are passed instead of stopping Newton there. An optional alternative to the load-stepping
+// Newton of solve/static_solver.hpp, with the same model interface and the same results
+// (StaticSolution, StepObserver).
+//
+// The load factor scales the dead loads and the prescribed displacements alike:
+//   r(u, lambda) = f_int(u, x_c(lambda)) - lambda f_ext,   x_c(lambda) = x_c0 + lambda u_c,
+// so for displacement control the arc-length steps follow the prescribed displacement
+// through its turning points (the reaction is then read off the constrained rows).
+// Constraint per step: |Delta u|^2 + psi^2 Delta lambda^2 = Delta s^2, with |.| over the
+// translational free dofs (rotations and coupling multipliers have other units) and psi a
+// length per unit load factor (see ArcLengthOptions::load_scale).
+#include <functional>
+#include <iosfwd>
+#include <string>
+
+#include "model/beam_model.hpp"
+#include "solve/static_solver.hpp"
+
+namespace sectio::solve {
+
+struct ArcLengthOptions {
+  // First step: load-factor increment of the predictor; sets the first arc length Delta s0.
+  double initial_step = 0.01;
+  // Bounds on the arc length relative to Delta s0, and the number of corrector iterations
+  // the step-size control aims at (Delta s *= sqrt(target / iterations), at most doubled).
+  double max_arc_ratio = 10.0;
+  double min_arc_ratio = 1e-4;
+  int target_iterations = 5;
+  int max_iterations = 25;             // corrector iterations per step
+  int max_steps = 1000;                // path steps before giving up
+  int max_cutbacks = 10;               // successive halvings of a failing step
+  double residual_tolerance = 1e-8;    // as StaticSolverOptions
+  double increment_tolerance = 1e-10;  // on |du| / characteristic length
+  // psi: length per unit load factor in the constraint. 0 = the norm of the prescribed
+  // translations at load factor 1, or the characteristic length without any.
+  double load_scale = 0;
+  // The run ends, converged, at this load factor (the last step lands on it exactly, with
+  // lambda held fixed). The path may pass below it and come back (snap-back).
+  double final_load_factor = 1.0;
+  std::string linear_solver = "sparse_lu";
+  // Optional end of the path before final_load_factor, asked after every converged point
+  // (after on_step): true ends the run with status "stopped" (e.g. once a branch of
+  // interest has been traced).
+  std::function<bool(const model::NodalState&, double load_factor)> stop_when;
+  // Throws std::invalid_argument naming the offending option.
+  void validate() const;
+};
+
+// Follows the equilibrium path from the reference state (lambda = 0) until lambda reaches
+// final_load_factor (status "converged") or stop_when says so ("stopped"). Never throws for a
+// failing corrector: status "failed" (after the cut-backs, or max_steps) with a message, and
+// `state` the last converged point. Each converged point is passed to `on_step`
+// (StepRecord::load_factor = lambda of the point, which may decrease along the path).
+// StaticSolution::step_size is the next arc length.
+StaticSolution solve_arc_length(const model::BeamModel& model, const ArcLengthOptions& options,
+                                std::ostream& log, const StepObserver& on_step = {});
+
+}  // namespace sectio::solve
