@@ -6,16 +6,21 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <set>
 #include <sstream>
 #include <utility>
+
+#include "io/ssip_input.hpp"
 
 namespace sectio::io {
 
@@ -97,6 +102,9 @@ std::string index(const std::string& path, std::size_t i) {
 }
 
 const std::vector<std::string> kDofNames = {"ux", "uy", "uz", "rx", "ry", "rz"};
+// Coupling components: material relative coordinates of section b in the frame of section a,
+// R21 (x, y, z) and Psi21 (rx, ry, rz), paper eq. (28), (29).
+const std::vector<std::string> kComponentNames = {"x", "y", "z", "rx", "ry", "rz"};
 // Must match solve::make_linear_solver (src/solve/linear_solver.cpp).
 const std::vector<std::string> kLinearSolvers = {"sparse_lu", "dense_lu"};
 
@@ -112,6 +120,72 @@ struct Map {
   }
   bool has(const std::string& key) const { return find(key) != nullptr; }
 };
+
+// Reference arclength of a beam, from its geometry (every curve is parametrized by arclength).
+double beam_length(const model::GeometryDefinition& g) {
+  using K = model::GeometryDefinition::Kind;
+  switch (g.kind) {
+    case K::Line:
+      return (g.end - g.start).norm();
+    case K::Arc:
+      return g.radius * std::abs(g.angle_deg) * std::numbers::pi / 180.0;
+    case K::Helix: {
+      const double h = g.pitch / (2 * std::numbers::pi);
+      return 2 * std::numbers::pi * g.turns * std::sqrt(g.radius * g.radius + h * h);
+    }
+    case K::Polyline: {
+      double l = 0;
+      for (std::size_t i = 1; i < g.points.size(); ++i) l += (g.points[i] - g.points[i - 1]).norm();
+      return l;
+    }
+  }
+  return 0;
+}
+
+std::string shortest(double v) {
+  char buf[32];
+  for (int p = 6; p <= 17; ++p) {
+    std::snprintf(buf, sizeof buf, "%.*g", p, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+
+// The beam's own section as a shape (none for a stiffness-only section).
+std::optional<section::Shape> shape_of(const model::SectionDefinition& s) {
+  using K = model::SectionDefinition::Kind;
+  switch (s.kind) {
+    case K::Circle:
+      return section::circle(s.radius);
+    case K::Annulus:
+      return section::annulus(s.radius, s.inner_radius);
+    case K::Rectangle:
+      return section::rectangle(s.width, s.height);
+    case K::Ellipse:
+      return section::ellipse(s.a, s.b);
+    case K::Direct:
+      return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+std::string ssip_name(const potential::SsipDefinition& d, bool elastic_limit) {
+  using K = potential::SsipDefinition::Kind;
+  if (elastic_limit) return "elastic_limit";
+  switch (d.kind) {
+    case K::Quadrature:
+      return "quadrature";
+    case K::LargeSeparation:
+      return "large_separation";
+    case K::SmallGap:
+      return "small_gap";
+    case K::Table:
+      return "table";
+    case K::Quadratic:
+      return "quadratic";
+  }
+  return "?";
+}
 
 class Reader {
  public:
@@ -288,6 +362,40 @@ class Reader {
                       join(kDofNames));
   }
   std::array<bool, 6> fix_list(const YAML::Node& n, const std::string& path) const;
+  int node_index(const YAML::Node& at, const std::string& path,
+                 const model::BeamDefinition& b) const;
+  model::SectionRef section_ref(const Map& m,
+                                const std::vector<model::BeamDefinition>& beams) const;
+  model::InteractionDefinition interaction(const YAML::Node& n, const std::string& path,
+                                           std::size_t i,
+                                           const std::vector<model::BeamDefinition>& beams) const;
+  model::CouplingDefinition coupling(const YAML::Node& n, const std::string& path, std::size_t i,
+                                     const std::vector<model::BeamDefinition>& beams) const;
+
+  // The shared section/law readers (io/ssip_input) report SsipInputError(line, key, message);
+  // as an InputError it gets this file's name and, found again under `n`, the column.
+  template <class F>
+  auto shared(const YAML::Node& n, const std::string& path, F&& read) const -> decltype(read()) {
+    try {
+      return read();
+    } catch (const SsipInputError& e) {
+      std::string key = e.key();
+      if (key.empty())
+        key = path;
+      else if (key != path && key.rfind(path + ".", 0) != 0 && key.rfind(path + "[", 0) != 0)
+        key = child(path, key);
+      throw InputError(locate(n, e.line(), key), key, e.what());
+    } catch (const std::invalid_argument& e) {  // a constructor's own check, at the value
+      throw InputError(loc(n), path, e.what());
+    } catch (const YAML::Exception& e) {
+      throw InputError(loc(n), path, "cannot read this value: " + e.msg);
+    }
+  }
+  // file:line:column of the entry named by the last component of `key` on `line` below `n`
+  // (column 0 if there is none).
+  model::SourceLocation locate(const YAML::Node& n, int line, const std::string& key) const;
+  // Folder that relative file names (SSIP tables) are taken from: the model file's.
+  std::string base_folder() const { return std::filesystem::path(file_).parent_path().string(); }
   void solver(const YAML::Node& n, const std::string& path, model::SolverDefinition& s) const;
   void output(const YAML::Node& n, const std::string& path, model::OutputDefinition& o) const;
 };
@@ -446,8 +554,8 @@ void Reader::section(const Map& beam, model::SectionDefinition& s) const {
 
 model::BeamDefinition Reader::beam(const YAML::Node& n, const std::string& path) const {
   const Map m = map(n, path,
-                    {"name", "geometry", "elements", "order", "gauss_points", "section",
-                     "material", "stiffness"});
+                    {"name", "geometry", "elements", "order", "gauss_points", "section", "material",
+                     "stiffness", "internal_elasticity"});
   model::BeamDefinition b;
   b.where = loc(n);
   b.name = name(require(m, "name", "a unique beam name"), child(path, "name"));
@@ -457,6 +565,8 @@ model::BeamDefinition Reader::beam(const YAML::Node& n, const std::string& path)
   if (const YAML::Node* v = m.find("order")) b.order = integer_in(*v, child(path, "order"), 1, 4);
   if (const YAML::Node* v = m.find("gauss_points"))
     b.gauss_points = integer_in(*v, child(path, "gauss_points"), 1, 10);
+  if (const YAML::Node* v = m.find("internal_elasticity"))
+    b.internal_elasticity = boolean(*v, child(path, "internal_elasticity"));
   section(m, b.section);
   return b;
 }
@@ -481,10 +591,12 @@ model::NodeRef Reader::node_ref(const Map& m,
   const YAML::Node at = require(m, "at", "start, end or a node index");
   const std::string ap = child(m.path, "at");
   r.where = loc(at);
-  const int nodes = b.elements * b.order + 1;
+  const long last = static_cast<long>(b.elements) * b.order;  // no int overflow
   if (at.IsScalar() && (at.Scalar() == "start" || at.Scalar() == "end")) {
     r.kind = at.Scalar() == "start" ? model::NodeRef::Kind::Start : model::NodeRef::Kind::End;
-    r.node = at.Scalar() == "start" ? 0 : nodes - 1;
+    r.node = at.Scalar() == "start"
+                 ? 0
+                 : static_cast<int>(std::min<long>(last, std::numeric_limits<int>::max()));
     return r;
   }
   long v = 0;
@@ -494,13 +606,23 @@ model::NodeRef Reader::node_ref(const Map& m,
     fail(at, ap, "expected start, end or a node index, got " + describe(at));
   }
   if (v < 0) fail(at, ap, "expected start, end or a node index >= 0, got " + at.Scalar());
-  if (v >= nodes)
-    fail(at, ap, "node index " + at.Scalar() + " is beyond the last node of beam '" + b.name +
-                     "' (it has elements*order + 1 = " + std::to_string(nodes) + " nodes: 0.." +
-                     std::to_string(nodes - 1) + ")");
   r.kind = model::NodeRef::Kind::Node;
-  r.node = static_cast<int>(v);
+  r.node = node_index(at, ap, b);
   return r;
+}
+
+// A beam-local node index 0 .. elements*order.
+int Reader::node_index(const YAML::Node& at, const std::string& path,
+                       const model::BeamDefinition& b) const {
+  const long nodes = static_cast<long>(b.elements) * b.order + 1;
+  const long v = integer(at, path);
+  if (v < 0) fail(at, path, "expected a node index >= 0, got " + at.Scalar());
+  if (v >= nodes)
+    fail(at, path,
+         "node index " + at.Scalar() + " is beyond the last node of beam '" + b.name +
+             "' (it has elements*order + 1 = " + std::to_string(nodes) + " nodes: 0.." +
+             std::to_string(nodes - 1) + ")");
+  return static_cast<int>(v);
 }
 
 std::array<bool, 6> Reader::fix_list(const YAML::Node& n, const std::string& path) const {
@@ -529,6 +651,424 @@ std::array<bool, 6> Reader::fix_list(const YAML::Node& n, const std::string& pat
     f[d] = true;
   }
   return f;
+}
+
+model::SourceLocation Reader::locate(const YAML::Node& n, int line, const std::string& key) const {
+  // last component of the dotted path, without an index: "a.terms[0].type" -> "type"
+  std::string last =
+      key.substr(key.find_last_of('.') == std::string::npos ? 0 : key.find_last_of('.') + 1);
+  last = last.substr(0, last.find('['));
+  model::SourceLocation found{file_, line, 0};
+  std::vector<YAML::Node> todo = {n};
+  while (!todo.empty() && found.column == 0) {
+    const YAML::Node x = todo.back();
+    todo.pop_back();
+    if (x.IsMap()) {
+      for (auto it = x.begin(); it != x.end(); ++it) {
+        const YAML::Mark k = it->first.Mark(), v = it->second.Mark();
+        if (!it->first.IsScalar() || it->first.Scalar() != last) {
+          todo.push_back(it->second);
+        } else if (k.line + 1 == line) {  // at the value when it is on the key's line
+          found.column = (!it->second.IsNull() && v.line == k.line ? v.column : k.column) + 1;
+          break;
+        } else if (it->second.IsNull() && v.line + 1 == line) {
+          // an empty value ("k:") is marked at the next token, often on the next line
+          found.line = k.line + 1;
+          found.column = k.column + 1;
+          break;
+        } else {
+          todo.push_back(it->second);
+        }
+      }
+    } else if (x.IsSequence()) {
+      for (std::size_t i = 0; i < x.size(); ++i) todo.push_back(x[i]);
+    }
+  }
+  if (found.column == 0 && n.Mark().line + 1 == line) found.column = n.Mark().column + 1;
+  return found;
+}
+
+// A cross-section of a beam: {beam: NAME, at: start | end | {node: k} | {s: arclength}}.
+model::SectionRef Reader::section_ref(const Map& m,
+                                      const std::vector<model::BeamDefinition>& beams) const {
+  using K = model::SectionRef::Kind;
+  const std::string expected = "start, end, {node: k} or {s: arclength}";
+  model::SectionRef r;
+  const auto& b = beam_ref(require(m, "beam", "the name of a beam"), child(m.path, "beam"), beams);
+  r.beam = b.name;
+  const YAML::Node at = require(m, "at", expected);
+  const std::string ap = child(m.path, "at");
+  r.where = loc(at);
+  const long last = static_cast<long>(b.elements) * b.order;  // no int overflow
+  const double length = beam_length(b.geometry);
+  if (at.IsScalar() && (at.Scalar() == "start" || at.Scalar() == "end")) {
+    const bool start = at.Scalar() == "start";
+    r.kind = start ? K::Start : K::End;
+    r.node = start ? 0 : static_cast<int>(std::min<long>(last, std::numeric_limits<int>::max()));
+    r.s = start ? 0 : length;
+    return r;
+  }
+  if (!at.IsMap()) {
+    const std::string hint =
+        at.IsScalar() && std::isdigit(static_cast<unsigned char>(at.Scalar()[0]))
+            ? " (a node is written {node: " + at.Scalar() + "}, an arclength {s: " + at.Scalar() +
+                  "})"
+            : "";
+    fail(at, ap, "expected " + expected + ", got " + describe(at) + hint);
+  }
+  const Map am = map(at, ap, {"node", "s"});
+  if (am.entries.size() != 1)
+    fail(at, ap,
+         "expected exactly one of 'node' and 's', got " + std::to_string(am.entries.size()) +
+             " keys");
+  if (const YAML::Node* nn = am.find("node")) {
+    r.kind = K::Node;
+    r.node = node_index(*nn, child(ap, "node"), b);
+    r.s = length * r.node / last;  // nodes are equally spaced in arclength
+  } else {
+    const YAML::Node& v = *am.find("s");
+    r.kind = K::Arclength;
+    r.s = number(v, child(ap, "s"));
+    const double slack = 1e-12 * length;  // a length written with all its digits
+    if (!(r.s >= -slack && r.s <= length + slack))
+      fail(v, child(ap, "s"),
+           "expected a reference arclength in [0, " + shortest(length) + "] (the length of beam '" +
+               b.name + "'), got " + v.Scalar());
+    r.s = std::clamp(r.s, 0.0, length);
+  }
+  return r;
+}
+
+model::InteractionDefinition Reader::interaction(
+    const YAML::Node& n, const std::string& path, std::size_t i,
+    const std::vector<model::BeamDefinition>& beams) const {
+  using P = model::InteractionDefinition::Pairs;
+  using K = potential::SsipDefinition::Kind;
+  const Map m =
+      map(n, path,
+          {"name", "between", "within", "range", "exclusion", "potential", "ssip", "resolution",
+           "density", "section", "points", "segments", "cutoff", "reference_offset"});
+  model::InteractionDefinition d;
+  d.where = loc(n);
+  d.name = m.has("name") ? name(*m.find("name"), child(path, "name"))
+                         : "interaction_" + std::to_string(i);
+
+  // which section pairs
+  const YAML::Node* between = m.find("between");
+  const YAML::Node* within = m.find("within");
+  const std::string bp = child(path, "between");
+  if (between && within)
+    fail(*within, child(path, "within"), "give either 'between' or 'within', not both");
+  if (!between && !within)
+    fail(n, bp,
+         "missing required key 'between' (a list of two beam names, or all) or 'within' "
+         "(a beam name)");
+  if (within) {
+    d.pairs = P::Within;
+    d.beam_a = beam_ref(*within, child(path, "within"), beams).name;
+  } else if (between->IsScalar() && between->Scalar() == "all") {
+    d.pairs = P::All;
+    if (beams.size() < 2)
+      fail(*between, bp,
+           "'all' pairs distinct beams, but the model has one beam (a beam with "
+           "itself is 'within: " +
+               beams[0].name + "')");
+  } else {
+    if (!between->IsSequence() || between->size() != 2)
+      fail(*between, bp, "expected all or a list of two beam names, got " + describe(*between));
+    d.pairs = P::Between;
+    d.beam_a = beam_ref((*between)[0], index(bp, 0), beams).name;
+    d.beam_b = beam_ref((*between)[1], index(bp, 1), beams).name;
+    if (d.beam_a == d.beam_b)
+      fail((*between)[1], index(bp, 1),
+           "the two beams must differ (a beam with itself is 'within: " + d.beam_a + "')");
+  }
+  // the beams whose sections interact
+  std::vector<const model::BeamDefinition*> involved;
+  for (const auto& b : beams)
+    if (d.pairs == P::All || b.name == d.beam_a || b.name == d.beam_b) involved.push_back(&b);
+
+  // range and exclusion (within one beam, eq. 58)
+  for (const char* key : {"range", "exclusion"})
+    if (const YAML::Node* v = m.find(key); v && d.pairs != P::Within)
+      fail(*v, child(path, key),
+           std::string("'") + key + "' is only for an interaction within one beam ('within')");
+  if (const YAML::Node* v = m.find("range")) d.range = positive(*v, child(path, "range"));
+  if (const YAML::Node* v = m.find("exclusion")) {
+    d.exclusion = nonnegative(*v, child(path, "exclusion"));
+    if (d.range > 0 && !(d.exclusion < d.range))
+      fail(*v, child(path, "exclusion"),
+           "expected a number smaller than range " + m.find("range")->Scalar() + ", got " +
+               v->Scalar());
+    const double length = beam_length(involved[0]->geometry);
+    if (!(d.exclusion < length))
+      fail(*v, child(path, "exclusion"),
+           "expected a number smaller than the length " + shortest(length) + " of beam '" +
+               d.beam_a + "' (else no section pairs are left), got " + v->Scalar());
+  }
+
+  // the law
+  const YAML::Node* sn = m.find("ssip");
+  const std::string sp = child(path, "ssip");
+  if (sn && sn->IsScalar() && sn->Scalar() == "elastic_limit") {
+    // quadratic law whose C_R, C_Psi the model builds from the beam's stiffness (eqs. 58-61)
+    d.elastic_limit = true;
+    d.ssip.kind = K::Quadratic;
+    d.ssip.C_R.setZero();
+    d.ssip.C_Psi.setZero();
+    if (d.pairs != P::Within || !m.has("range"))
+      fail(*sn, sp,
+           "elastic_limit is the short-range limit of a beam's own elasticity (eqs. "
+           "58-61): it needs 'within: BEAM' and 'range' (Delta > 0)");
+    if (d.exclusion > 0)
+      fail(*m.find("exclusion"), child(path, "exclusion"),
+           "elastic_limit integrates over the whole range -Delta..Delta (eq. 61): exclusion "
+           "must be 0, got " +
+               m.find("exclusion")->Scalar());
+  } else if (sn) {
+    const std::vector<std::string> laws = {"quadrature", "large_separation", "small_gap",
+                                           "table",      "quadratic",        "elastic_limit"};
+    if (sn->IsNull() ||
+        (sn->IsScalar() && std::find(laws.begin(), laws.end(), sn->Scalar()) == laws.end()))
+      fail(*sn, sp,
+           (sn->IsNull()
+                ? "expected a law name"
+                : "unknown ssip law '" + sn->Scalar() + "'" + did_you_mean(sn->Scalar(), laws)) +
+               "; expected one of " + join(laws) + " or a mapping {type: ...}");
+    d.ssip = shared(*sn, sp, [&] { return read_ssip_choice(*sn, sp, base_folder()); });
+  }
+  const std::string law = ssip_name(d.ssip, d.elastic_limit);
+  const bool molecular =
+      !d.elastic_limit && (d.ssip.kind == K::Quadrature || d.ssip.kind == K::LargeSeparation ||
+                           d.ssip.kind == K::SmallGap);
+  if (!molecular) {
+    for (const char* key : {"potential", "resolution", "density", "section"})
+      if (const YAML::Node* v = m.find(key))
+        fail(*v, child(path, key),
+             std::string("'") + key + "' is not used by ssip " + law +
+                 " (only the molecular laws quadrature, large_separation and small_gap)");
+  } else {
+    const YAML::Node pn = require(m, "potential",
+                                  "the molecule potential of ssip " + law +
+                                      ", e.g. {type: lennard_jones, epsilon: 1, sigma: 0.1}");
+    const std::string pp = child(path, "potential");
+    d.ssip.potential = shared(pn, pp, [&] { return read_molecule_potential(pn, pp); });
+  }
+  if (d.ssip.kind == K::Quadrature) {
+    d.ssip.resolution = 4;
+    if (const YAML::Node* v = m.find("resolution"))
+      d.ssip.resolution = integer_in(*v, child(path, "resolution"), 1, 64);
+  } else if (const YAML::Node* v = m.find("resolution")) {
+    fail(*v, child(path, "resolution"),
+         "'resolution' is the cross-section quadrature order of ssip quadrature; ssip " + law +
+             " has none");
+  }
+
+  // molecule densities and interacting sections: one for both beams, or [a, b] between two
+  const bool two = d.pairs == P::Between;
+  const std::string two_hint = two ? "" : " (a list [a, b] needs 'between' two beams)";
+  if (const YAML::Node* v = m.find("density")) {
+    const std::string dp = child(path, "density");
+    if (v->IsSequence() && two && v->size() == 2) {
+      d.density_a = positive((*v)[0], index(dp, 0));
+      d.density_b = positive((*v)[1], index(dp, 1));
+    } else if (v->IsSequence()) {
+      fail(*v, dp,
+           "expected a positive number" + std::string(two ? " or a list [rho_a, rho_b]" : "") +
+               ", got " + describe(*v) + two_hint);
+    } else {
+      d.density_a = d.density_b = positive(*v, dp);
+    }
+  }
+  if (const YAML::Node* v = m.find("section")) {
+    const std::string secp = child(path, "section");
+    // the density is the interaction's own key: a section here is a shape only
+    auto read_shape = [&](const YAML::Node& s, const std::string& p) {
+      if (s.IsMap())
+        for (const char* key : {"density", "density_gradient", "density_samples"})
+          if (s[key])
+            fail(s[key], child(p, key),
+                 std::string("'") + key + "' of an interaction is its own key '" +
+                     child(path, "density") + "' (uniform, molecules per area)");
+      return shared(s, p, [&] { return read_cross_section(s, p).shape; });
+    };
+    if (v->IsSequence() && two && v->size() == 2) {
+      d.shape_a = read_shape((*v)[0], index(secp, 0));
+      d.shape_b = read_shape((*v)[1], index(secp, 1));
+    } else if (v->IsSequence()) {
+      fail(*v, secp,
+           "expected a section mapping {shape: ..., ...}" +
+               std::string(two ? " or a list of two" : "") + ", got " + describe(*v) + two_hint);
+    } else {
+      d.shape_a = d.shape_b = read_shape(*v, secp);
+    }
+  } else if (molecular) {
+    for (const auto* b : involved)
+      if (b->section.kind == model::SectionDefinition::Kind::Direct)
+        fail(n, child(path, "section"),
+             "beam '" + b->name + "' has a stiffness-only section (no shape), so ssip " + law +
+                 " has no molecules to integrate over: give the interacting 'section' here");
+  }
+
+  // the law between the actual sections: wrong combinations (an ellipse with
+  // large_separation, small_gap with m != 6, a missing table) fail here, at the ssip line
+  if (!d.elastic_limit) {
+    auto beam_named = [&](const std::string& s) {
+      return &*std::find_if(beams.begin(), beams.end(), [&](const auto& b) { return b.name == s; });
+    };
+    std::vector<std::pair<const model::BeamDefinition*, const model::BeamDefinition*>> pairs;
+    if (d.pairs == P::All) {
+      for (std::size_t a = 0; a < beams.size(); ++a)
+        for (std::size_t b = a + 1; b < beams.size(); ++b) pairs.emplace_back(&beams[a], &beams[b]);
+    } else {
+      pairs.emplace_back(beam_named(d.beam_a),
+                         beam_named(d.pairs == P::Within ? d.beam_a : d.beam_b));
+    }
+    std::set<std::string> tried;  // each combination of shapes once
+    auto shape_key = [](const section::Shape& s) {
+      std::ostringstream k;
+      k.precision(17);
+      k << int(s.kind) << ' ' << s.radius << ' ' << s.inner_radius << ' ' << s.a << ' ' << s.b
+        << ' ' << s.width << ' ' << s.height << ' ' << s.points.size();
+      return k.str();
+    };
+    for (const auto& [p, q] : pairs) {
+      if (!molecular && !tried.empty()) break;  // the sections do not matter
+      section::CrossSection s1, s2;             // a non-molecular law does not look at them
+      if (const auto sa = d.shape_a ? d.shape_a : shape_of(p->section)) s1.shape = *sa;
+      if (const auto sb = d.shape_b ? d.shape_b : shape_of(q->section)) s2.shape = *sb;
+      s1.density.value = d.density_a;
+      s2.density.value = d.density_b;
+      if (!tried.insert(shape_key(s1.shape) + "|" + shape_key(s2.shape)).second) continue;
+      try {
+        potential::make_ssip_law(d.ssip, s1, s2);
+      } catch (const std::invalid_argument& e) {  // SsipDefinitionError and the laws' own
+        const std::string which = d.pairs == P::Within
+                                      ? "beam '" + p->name + "'"
+                                      : "beams '" + p->name + "' and '" + q->name + "'";
+        if (sn) fail(*sn, sp, std::string(e.what()) + " (" + which + ")");
+        fail(n, sp, "ssip quadrature (the default): " + std::string(e.what()) + " (" + which + ")");
+      }
+    }
+  }
+
+  // integration
+  if (const YAML::Node* v = m.find("points"))
+    d.points = integer_in(*v, child(path, "points"), 1, 32);
+  if (const YAML::Node* v = m.find("segments"))
+    d.segments = integer_in(*v, child(path, "segments"), 1, 64);
+  if (const YAML::Node* v = m.find("cutoff")) d.cutoff = positive(*v, child(path, "cutoff"));
+  d.reference_offset = d.ssip.kind == K::Quadratic;
+  if (const YAML::Node* v = m.find("reference_offset")) {
+    d.reference_offset = boolean(*v, child(path, "reference_offset"));
+    if (d.elastic_limit && !d.reference_offset)
+      fail(*v, child(path, "reference_offset"),
+           "elastic_limit is measured from the stress-free reference configuration (eq. 58): "
+           "reference_offset must be true");
+  }
+  return d;
+}
+
+model::CouplingDefinition Reader::coupling(const YAML::Node& n, const std::string& path,
+                                           std::size_t i,
+                                           const std::vector<model::BeamDefinition>& beams) const {
+  using M = model::CouplingDefinition::Method;
+  const Map m = map(n, path, {"name", "a", "b", "method", "penalty", "components", "offset"});
+  model::CouplingDefinition c;
+  c.where = loc(n);
+  c.name =
+      m.has("name") ? name(*m.find("name"), child(path, "name")) : "coupling_" + std::to_string(i);
+  const std::string ap = child(path, "a"), bp = child(path, "b");
+  const std::string section_text =
+      "a section {beam: NAME, at: start | end | {node: k} | {s: arclength}}";
+  c.a = section_ref(map(require(m, "a", section_text), ap, {"beam", "at"}, section_text), beams);
+
+  const YAML::Node bn =
+      require(m, "b", section_text + ", fixed, or a fixed frame {position, rotation}");
+  if (!(bn.IsScalar() && bn.Scalar() == "fixed")) {
+    const Map bm = map(bn, bp, {"beam", "at", "position", "rotation"},
+                       section_text + ", fixed or a fixed frame {position, rotation}");
+    if (bm.has("beam") || bm.has("at")) {
+      for (const char* key : {"position", "rotation"})
+        if (const YAML::Node* v = bm.find(key))
+          fail(*v, child(bp, key),
+               "b is either a section ('beam', 'at') or a fixed frame "
+               "('position', 'rotation'), not both");
+      c.b = section_ref(bm, beams);
+      const auto& beam_a = *std::find_if(beams.begin(), beams.end(),
+                                         [&](const auto& b) { return b.name == c.a.beam; });
+      if (c.b->beam == c.a.beam && std::abs(c.b->s - c.a.s) <= 1e-12 * beam_length(beam_a.geometry))
+        fail(bn["at"], child(bp, "at"),
+             "section b is section a (beam '" + c.a.beam + "' at s = " + shortest(c.a.s) +
+                 "): a coupling joins two different sections");
+    } else {
+      if (bm.entries.empty())
+        fail(bn, bp,
+             "expected " + section_text +
+                 ", fixed or a fixed frame {position, rotation}, "
+                 "got an empty mapping");
+      if (const YAML::Node* v = bm.find("position"))
+        c.frame_position = vec3(*v, child(bp, "position"));
+      if (const YAML::Node* v = bm.find("rotation"))
+        c.frame_rotation = vec3(*v, child(bp, "rotation"));
+    }
+  }
+
+  if (const YAML::Node* v = m.find("method"))
+    c.method = choice(*v, child(path, "method"), {"penalty", "lagrange"}) == "penalty"
+                   ? M::Penalty
+                   : M::Lagrange;
+  const YAML::Node* pn = m.find("penalty");
+  const std::string pp = child(path, "penalty");
+  if (c.method == M::Lagrange && pn)
+    fail(*pn, pp,
+         "'penalty' is not used by method lagrange (the multipliers enforce the "
+         "constraint exactly, eqs. 68-70)");
+  if (c.method == M::Penalty) {
+    if (!pn)
+      fail(n, pp,
+           "missing required key 'penalty' ({translational: eps_r, rotational: eps_psi}, "
+           "eq. 66) for method penalty (the default; or method: lagrange)");
+    const Map em = map(*pn, pp, {"translational", "rotational"});
+    c.eps_r =
+        nonnegative(require(em, "translational", "a number >= 0"), child(pp, "translational"));
+    c.eps_psi = nonnegative(require(em, "rotational", "a number >= 0"), child(pp, "rotational"));
+    if (!(c.eps_r > 0) && !(c.eps_psi > 0))
+      fail(*pn, pp, "translational and rotational are both 0: the coupling would do nothing");
+  }
+  if (const YAML::Node* v = m.find("components")) {
+    const std::string cp = child(path, "components");
+    if (!v->IsSequence() || v->size() == 0)
+      fail(*v, cp,
+           "expected a non-empty list of " + join(kComponentNames) + ", got " + describe(*v));
+    c.components.fill(false);
+    for (std::size_t k = 0; k < v->size(); ++k) {
+      const int j = static_cast<int>(std::find(kComponentNames.begin(), kComponentNames.end(),
+                                               choice((*v)[k], index(cp, k), kComponentNames)) -
+                                     kComponentNames.begin());
+      if (c.components[j])
+        fail((*v)[k], index(cp, k), "component '" + kComponentNames[j] + "' listed twice");
+      const double eps = j < 3 ? c.eps_r : c.eps_psi;
+      if (c.method == M::Penalty && !(eps > 0))
+        fail((*v)[k], index(cp, k),
+             "component '" + kComponentNames[j] + "' is selected but penalty." +
+                 (j < 3 ? "translational" : "rotational") + " is 0");
+      c.components[j] = true;
+    }
+  } else if (c.method == M::Penalty) {
+    // a group whose parameter is 0 is switched off
+    for (int j = 0; j < 6; ++j) c.components[j] = (j < 3 ? c.eps_r : c.eps_psi) > 0;
+  }
+  if (const YAML::Node* v = m.find("offset")) {
+    const std::string op = child(path, "offset");
+    const Map om = map(*v, op, {"R0", "Psi0"});
+    if (om.entries.empty())
+      fail(*v, op, "expected R0 and/or Psi0 (leave 'offset' out for the reference configuration)");
+    if (const YAML::Node* r = om.find("R0")) c.R0 = vec3(*r, child(op, "R0"));
+    // any rotation vector: the model applies the offset multiplicatively, exp(S(Psi0))
+    if (const YAML::Node* r = om.find("Psi0")) c.Psi0 = vec3(*r, child(op, "Psi0"));
+  }
+  return c;
 }
 
 void Reader::solver(const YAML::Node& n, const std::string& path,
@@ -574,7 +1114,8 @@ model::ModelDefinition Reader::read(const YAML::Node& root) {
     throw InputError(md.where, "", "empty model file (expected a mapping with at least 'beams')");
   }
   const Map top = map(root, "",
-                      {"title", "beams", "supports", "prescribed", "loads", "solver", "output"},
+                      {"title", "beams", "supports", "prescribed", "loads", "interactions",
+                       "couplings", "solver", "output"},
                       "a mapping with 'beams' at the top level");
   md.where = loc(root);
   if (auto* v = top.find("title")) md.title = string(*v, "title");
@@ -659,6 +1200,29 @@ model::ModelDefinition Reader::read(const YAML::Node& root) {
       }
     }
   }
+  // interactions and couplings, their names unique (defaults included) for the results
+  auto named_list = [&](const char* key, const char* what, auto& out, const auto& read_one) {
+    const auto items = list(key);
+    for (std::size_t i = 0; items && i < items->size(); ++i) {
+      const YAML::Node item = (*items)[i];
+      const std::string p = index(key, i);
+      auto d = read_one(item, p, i);
+      for (const auto& e : out)
+        if (e.name == d.name)
+          fail(item.IsMap() && item["name"] ? item["name"] : item, child(p, "name"),
+               std::string("duplicated ") + what + " name '" + d.name +
+                   "' (first defined at line " + std::to_string(e.where.line) + ")");
+      out.push_back(std::move(d));
+    }
+  };
+  named_list("interactions", "interaction", md.interactions,
+             [&](const YAML::Node& n, const std::string& p, std::size_t i) {
+               return interaction(n, p, i, md.beams);
+             });
+  named_list("couplings", "coupling", md.couplings,
+             [&](const YAML::Node& n, const std::string& p, std::size_t i) {
+               return coupling(n, p, i, md.beams);
+             });
   if (auto* v = top.find("solver")) solver(*v, "solver", md.solver);
   if (auto* v = top.find("output")) output(*v, "output", md.output);
   return md;
