@@ -72,7 +72,7 @@ section::CrossSection cross_section_of(const BeamDefinition& b, const std::optio
     case SectionDefinition::Kind::Rectangle: c.shape = section::rectangle(d.width, d.height); break;
     case SectionDefinition::Kind::Ellipse: c.shape = section::ellipse(d.a, d.b); break;
     case SectionDefinition::Kind::Direct:
-      c.shape = section::circle(0);  // marker: no geometry
+      c.shape = section::circle(1);  // placeholder, never integrated (checked by needs_shape)
       break;
   }
   return c;

@@ -126,8 +126,10 @@ struct InteractionDefinition {
   bool reference_offset = false;
   potential::SsipDefinition ssip;
   // Quadratic law as the short-range limit of the beam's own elasticity (eqs. 58-61):
-  // C_R = 3/(2 range^3) diag(EA, GA2, GA3), C_Psi = 3/(2 range^3) diag(GIT, EI2, EI3), so
-  // that int_{-range}^{range} pi ds2 = the Simo-Reissner stored energy (19).
+  // C_R = 3/range^3 diag(EA, GA2, GA3), C_Psi = 3/range^3 diag(GIT, EI2, EI3). Each
+  // unordered section pair is counted once (s1 < s2 <= s1 + range), so that
+  // int_0^range pi ds~ = the Simo-Reissner stored energy density (19); the paper's eq. (58)
+  // integrates over both orderings (|s2 - s1| <= range) and would need half of this C.
   bool elastic_limit = false;
   // Molecule densities (per area) of the two sections for the molecular kinds; the section
   // shapes come from the beams' sections (or `shape_a/shape_b` when given: a section drawn

@@ -16,6 +16,7 @@
 #include "potential/disk_closed_form_law.hpp"
 #include "potential/molecular_law.hpp"
 #include "potential/quadratic_law.hpp"
+#include "potential/tabulated_law.hpp"
 #include "so3/so3.hpp"
 
 namespace {
@@ -181,6 +182,19 @@ TEST(ElementPair, DiskLargeSeparationTangentAndObjectivity) {
 
 TEST(ElementPair, DiskSmallGapTangentAndObjectivity) {
   const potential::DiskSmallGapVdwLaw law(-1.0, 1.0, 0.1, 1.0, 0.1);
+  check_law(law, 0.8, false, 2e-6);
+}
+
+TEST(ElementPair, TabulatedTangentAndObjectivity) {
+  section::CrossSection c{section::circle(0.1), {}};
+  potential::TableOptions o;
+  o.d_min = 0.3;
+  o.d_max = 5.0;
+  o.n_d = 10;
+  o.n_a = o.n_b = o.n_w = 5;
+  o.order = 4;
+  const auto law =
+      potential::TabulatedLaw::build(c, c, potential::MoleculePotential::power(-1.0, 6.0), o);
   check_law(law, 0.8, false, 2e-6);
 }
 

@@ -102,6 +102,15 @@ model::ModelDefinition interacting_model() {
   inner.reference_offset = true;
   inner.points = 3;
   d.interactions.push_back(inner);
+  InteractionDefinition self;
+  self.name = "self";
+  self.pairs = InteractionDefinition::Pairs::Within;
+  self.beam_a = "a";
+  self.exclusion = 0.3;
+  self.ssip.kind = potential::SsipDefinition::Kind::LargeSeparation;
+  self.ssip.potential = potential::MoleculePotential::power(-1e-3, 6.0);
+  self.points = 3;
+  d.interactions.push_back(self);
   CouplingDefinition pen;
   pen.name = "pen";
   pen.a = at("a", SectionRef::Kind::Arclength, 0.37);
@@ -123,6 +132,16 @@ model::ModelDefinition interacting_model() {
   fix.a = at("a", SectionRef::Kind::Start);
   fix.method = CouplingDefinition::Method::Lagrange;
   d.couplings.push_back(fix);
+  CouplingDefinition given;  // penalty to a given frame with a given offset
+  given.name = "given";
+  given.a = at("a", SectionRef::Kind::Node, 0, 3);
+  given.frame_position = Eigen::Vector3d(0.4, 0.1, -0.1);
+  given.frame_rotation = Eigen::Vector3d(0.2, -0.4, 0.9);
+  given.R0 = Eigen::Vector3d(0.1, 0.0, 0.05);
+  given.Psi0 = Eigen::Vector3d(0.0, 0.3, 0.1);
+  given.eps_r = 2;
+  given.eps_psi = 1;
+  d.couplings.push_back(given);
   return d;
 }
 
@@ -141,11 +160,12 @@ TEST(InteractionModel, GlobalTangentWithInteractionsAndCouplingsMatchesFiniteDif
   std::vector<model::InteractionRecord> ir;
   std::vector<model::CouplingRecord> cr;
   m.interaction_output(s, ir, cr);
-  ASSERT_EQ(ir.size(), 2u);
+  ASSERT_EQ(ir.size(), 3u);
   EXPECT_LT(ir[0].energy, 0.0);  // attraction
   EXPECT_GT(ir[1].energy, 0.0);  // deformed rod
+  EXPECT_LT(ir[2].energy, 0.0);  // self attraction beyond the exclusion
   EXPECT_GT(ir[0].section_pairs, 0);
-  ASSERT_EQ(cr.size(), 3u);
+  ASSERT_EQ(cr.size(), 4u);
   EXPECT_GT(cr[0].energy, 0.0);
   EXPECT_GT(cr[1].gap.norm(), 0.0);
 }
@@ -173,6 +193,7 @@ TEST(InteractionModel, InteractionEnergyIsObjective) {
     EXPECT_NEAR(i1[k].energy, i0[k].energy, 1e-11 * std::abs(i0[k].energy)) << i0[k].name;
   // Coupling "pen" connects two beams: its energy and gap are objective.
   EXPECT_NEAR(c1[0].energy, c0[0].energy, 1e-11 * c0[0].energy);
+  ASSERT_EQ(i0.size(), 3u);
   EXPECT_LE((c1[0].gap - c0[0].gap).norm(), 1e-12);
 }
 
