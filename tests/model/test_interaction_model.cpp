@@ -9,6 +9,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "io/model_reader.hpp"
 #include "model/beam_model.hpp"
 #include "model/couplings.hpp"
 #include "model/interactions.hpp"
@@ -288,6 +289,20 @@ TEST(InteractionModel, ElbowCouplingMatchesContinuousBentBeam) {
     last = err;
   }
   EXPECT_LT(last, 1e-4);
+}
+
+// The runnable files in examples/elbow/ are the models checked above.
+TEST(InteractionModel, ElbowExampleFilesAreTheCheckedModels) {
+  const std::string dir = std::string(SECTIO_SOURCE_DIR) + "/examples/elbow/";
+  const auto lag_file = bench_models::solve(io::read_model_file(dir + "elbow_lagrange.yaml"));
+  const auto lag_code = bench_models::solve(elbow(CouplingDefinition::Method::Lagrange, 0, 16));
+  EXPECT_LE((tip(lag_file, "") - tip(lag_code, "")).norm(), 1e-12);
+  const auto pen_file = bench_models::solve(io::read_model_file(dir + "elbow_penalty.yaml"));
+  const auto pen_code = bench_models::solve(elbow(CouplingDefinition::Method::Penalty, 1e6, 16));
+  EXPECT_LE((tip(pen_file, "") - tip(pen_code, "")).norm(), 1e-12);
+  const auto cont_file = bench_models::solve(io::read_model_file(dir + "elbow_continuous.yaml"));
+  const auto cont_code = bench_models::solve(elbow_continuous(16));
+  EXPECT_LE((tip(cont_file, "") - tip(cont_code, "")).norm(), 1e-12);
 }
 
 }  // namespace
