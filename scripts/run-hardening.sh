@@ -86,8 +86,11 @@ run_asan() {
   ninja -C "$bdir" -j "$jobs" > "$bdir.build.log" 2>&1 || { tail -50 "$bdir.build.log"; return 1; }
   stamp "asan: ctest"
   # detect_leaks stays on; UBSan stops at the first report (no-recover above).
+  # The worked examples of tests/examples (whole nonlinear solves with quadrature laws, a
+  # minute each in Release, ten times that at -O1 with sanitizers) run in the normal suite
+  # only: they use the same code paths as the unit tests that run here.
   (cd "$bdir" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
-     OMP_NUM_THREADS=2 ctest -j "$jobs" --output-on-failure --timeout 1200)
+     OMP_NUM_THREADS=2 ctest -j "$jobs" --output-on-failure --timeout 1200 -E '^examples\.')
 }
 
 run_valgrind() {
