@@ -20,8 +20,8 @@ find_package(Threads REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 # The library: every .cpp below src/ except the command-line entry point. Folders are in
-# dependency order (so3 < section < potential < beam < model < solve < io < app); a lower
-# folder never includes a higher one.
+# dependency order (so3 < section < potential < beam < interaction < model < solve < io <
+# app); a lower folder never includes a higher one.
 file(GLOB_RECURSE SECTIO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(FILTER SECTIO_SOURCES EXCLUDE REGEX ".*/src/app/main\\.cpp$")
 add_library(sectio_core ${SECTIO_SOURCES})
