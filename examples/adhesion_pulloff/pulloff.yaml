@@ -1,0 +1,100 @@
+# Adhesion and pull-off (issue 4, example 2): a fiber adhering to a fixed substrate fiber by a
+# Lennard-Jones SSIP is pulled off by a prescribed displacement of a clamped grip at one end,
+# normal to the substrate. Units: fiber length 1, EI = 1, radius 0.05; sigma and epsilon are
+# chosen for an equilibrium gap of 0.01 and an adhesion energy W = 1 per unit length. The
+# fiber lies at the equilibrium gap (centroid distance 0.1100016, zero force per unit length
+# of the law integrated over the substrate, with the cutoff below). Same numbers as
+# tests/examples/test_adhesion_pulloff.cpp; see README.md for the curve and the checks.
+#
+# `sectio run` steps the displacement (displacement control): it passes the peak force and
+# follows the peeling branch, but stops at the snap-off (exit 3, every converged step kept),
+# a snap-back in the prescribed displacement. The path through the snap-off needs the
+# arc-length solver (src/solve/arc_length.hpp), used by the test; its model-file keys are
+# proposed in README.md and not read yet.
+title: Adhesion and pull-off of a fiber (Lennard-Jones, small-gap SSIP)
+beams:
+  - name: fiber
+    geometry: {type: line, start: [0, 0.1100016, 0], end: [1, 0.1100016, 0], e2: [0, 1, 0]}
+    elements: 40
+    order: 1
+    section: {shape: circle, radius: 0.05}
+    material: {youngs_modulus: 203718.327158, poisson_ratio: 0.3}   # EI = 1
+  - name: substrate                # fixed: every node supported below
+    internal_elasticity: false
+    geometry: {type: line, start: [-0.2, 0, 0], end: [1.2, 0, 0], e2: [0, 1, 0]}
+    elements: 56
+    order: 1
+    section: {shape: circle, radius: 0.05}
+    material: {youngs_modulus: 203718.327158, poisson_ratio: 0.3}
+interactions:
+  - name: adhesion
+    between: [fiber, substrate]
+    potential: {type: lennard_jones, epsilon: 1.7376, sigma: 0.015}
+    ssip: {type: small_gap, g_reg: 0.005, regularization: linear_force}
+    density: 1.0e4
+    points: 5
+    segments: 1
+    cutoff: 0.2
+prescribed:
+  - {beam: fiber, at: start, dof: uy, value: 0.6}    # the grip moves by 0.6 * load factor
+supports:
+  - {beam: fiber, at: start, fix: [ux, uz, rx, ry, rz]}   # clamped grip, free to move in y
+  - {beam: substrate, at: 0, fix: all}
+  - {beam: substrate, at: 1, fix: all}
+  - {beam: substrate, at: 2, fix: all}
+  - {beam: substrate, at: 3, fix: all}
+  - {beam: substrate, at: 4, fix: all}
+  - {beam: substrate, at: 5, fix: all}
+  - {beam: substrate, at: 6, fix: all}
+  - {beam: substrate, at: 7, fix: all}
+  - {beam: substrate, at: 8, fix: all}
+  - {beam: substrate, at: 9, fix: all}
+  - {beam: substrate, at: 10, fix: all}
+  - {beam: substrate, at: 11, fix: all}
+  - {beam: substrate, at: 12, fix: all}
+  - {beam: substrate, at: 13, fix: all}
+  - {beam: substrate, at: 14, fix: all}
+  - {beam: substrate, at: 15, fix: all}
+  - {beam: substrate, at: 16, fix: all}
+  - {beam: substrate, at: 17, fix: all}
+  - {beam: substrate, at: 18, fix: all}
+  - {beam: substrate, at: 19, fix: all}
+  - {beam: substrate, at: 20, fix: all}
+  - {beam: substrate, at: 21, fix: all}
+  - {beam: substrate, at: 22, fix: all}
+  - {beam: substrate, at: 23, fix: all}
+  - {beam: substrate, at: 24, fix: all}
+  - {beam: substrate, at: 25, fix: all}
+  - {beam: substrate, at: 26, fix: all}
+  - {beam: substrate, at: 27, fix: all}
+  - {beam: substrate, at: 28, fix: all}
+  - {beam: substrate, at: 29, fix: all}
+  - {beam: substrate, at: 30, fix: all}
+  - {beam: substrate, at: 31, fix: all}
+  - {beam: substrate, at: 32, fix: all}
+  - {beam: substrate, at: 33, fix: all}
+  - {beam: substrate, at: 34, fix: all}
+  - {beam: substrate, at: 35, fix: all}
+  - {beam: substrate, at: 36, fix: all}
+  - {beam: substrate, at: 37, fix: all}
+  - {beam: substrate, at: 38, fix: all}
+  - {beam: substrate, at: 39, fix: all}
+  - {beam: substrate, at: 40, fix: all}
+  - {beam: substrate, at: 41, fix: all}
+  - {beam: substrate, at: 42, fix: all}
+  - {beam: substrate, at: 43, fix: all}
+  - {beam: substrate, at: 44, fix: all}
+  - {beam: substrate, at: 45, fix: all}
+  - {beam: substrate, at: 46, fix: all}
+  - {beam: substrate, at: 47, fix: all}
+  - {beam: substrate, at: 48, fix: all}
+  - {beam: substrate, at: 49, fix: all}
+  - {beam: substrate, at: 50, fix: all}
+  - {beam: substrate, at: 51, fix: all}
+  - {beam: substrate, at: 52, fix: all}
+  - {beam: substrate, at: 53, fix: all}
+  - {beam: substrate, at: 54, fix: all}
+  - {beam: substrate, at: 55, fix: all}
+  - {beam: substrate, at: 56, fix: all}
+solver: {load_steps: 300, max_iterations: 25, residual_tolerance: 1.0e-8, max_cutbacks: 6}
+output: {vtu: true, every: 10}
