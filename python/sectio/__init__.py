@@ -28,8 +28,8 @@ from . import _yaml
 from ._errors import InputError, ModelError
 from . import _sectio
 
-__all__ = ["InputError", "ModelError", "Model", "Result", "BeamResult", "load_model",
-           "evaluate_section"]
+__all__ = ["InputError", "ModelError", "Model", "Result", "BeamResult", "InteractionResult",
+           "CouplingResult", "load_model", "evaluate_section"]
 __version__ = "0.1.0"
 
 
@@ -58,6 +58,61 @@ class BeamResult:
                 f"{len(self.gauss_positions)} Gauss points)")
 
 
+class InteractionResult:
+    """One SSIP interaction of the model (docs/results.md, "interactions").
+
+    Final (last converged) state: name, energy, element_pairs (found by the pair search),
+    section_pairs (evaluated inside the cutoff), and per integration point (p of them; none
+    for a range-limited interaction within one beam) points (p, 3), forces (p, 3) and
+    moments (p, 3) per unit length acting on the section there, energy_densities (p,)
+    (energy per unit length) and beams (list of p beam names).
+    History: energies (one per converged step), section_pairs_history (ints per step).
+    """
+
+    def __init__(self, d, steps):
+        import numpy as np
+
+        self.__dict__.update(d)
+        mine = [next((i for i in s["interactions"] if i["name"] == self.name), None)
+                for s in steps]
+        self.energies = np.array([np.nan if i is None else i["energy"] for i in mine])
+        self.section_pairs_history = np.array([-1 if i is None else i["section_pairs"]
+                                               for i in mine], dtype=int)
+
+    def __repr__(self):
+        return (f"InteractionResult({self.name!r}, energy {self.energy:.6g}, "
+                f"{self.section_pairs} section pairs)")
+
+
+class CouplingResult:
+    """One coupling of the model (docs/results.md, "couplings").
+
+    Final (last converged) state: name, method ("penalty" or "lagrange"), force (3,) and
+    moment (3,) exerted by the coupling ON section b (spatial; on section a the reaction),
+    gap (6,): the constrained relative coordinates q - q0 (R21, then Psi21; zero where not
+    constrained), position_a (3,), position_b (3,), energy (penalty energy; 0 for lagrange).
+    History, one row per converged step: forces (n, 3), moments (n, 3), gaps (n, 6),
+    positions_a (n, 3), positions_b (n, 3), energies (n,).
+    """
+
+    def __init__(self, d, steps):
+        import numpy as np
+
+        self.__dict__.update(d)
+        mine = [next(c for c in s["couplings"] if c["name"] == self.name) for s in steps
+                if any(c["name"] == self.name for c in s["couplings"])]
+
+        def stack(key, n):
+            return np.array([c[key] for c in mine], dtype=float).reshape(len(mine), n)
+
+        self.forces, self.moments, self.gaps = stack("force", 3), stack("moment", 3), stack("gap", 6)
+        self.positions_a, self.positions_b = stack("position_a", 3), stack("position_b", 3)
+        self.energies = np.array([c["energy"] for c in mine], dtype=float)
+
+    def __repr__(self):
+        return f"CouplingResult({self.name!r}, {self.method}, force {self.force})"
+
+
 class Result:
     """What a run produced (the contents of result.json, as Python objects).
 
@@ -68,17 +123,24 @@ class Result:
         title: the model's title.
         load_factor: load factor of the final state.
         steps: list of dicts per converged step (step, load_factor, iterations,
-            residual_norms, increment_norms, energy, seconds).
+            residual_norms, increment_norms, energy, seconds, and reactions, interactions
+            [{name, energy, element_pairs, section_pairs}], couplings [{name, force, moment,
+            gap, position_a, position_b, energy}] as in result.json's "steps").
         load_factors, energies, iterations, seconds: numpy arrays, one entry per step.
         energies: the total potential energy of the converged state per step (elastic
-            strain energy of the beams; dead loads enter the residual only).
-        interaction_energies: per step, the energy of fiber-fiber interaction (SSIPs). The
-            finite element model has no fiber-fiber interaction yet, so this is zero; the
-            field is there so that code written now keeps working.
+            strain energy of the beams, SSIP interaction energy, penalty coupling energy;
+            dead loads enter the residual only).
+        interaction_energies: per step, the energy of fiber-fiber interaction: the sum of
+            the model's SSIP interaction energies (zero without interactions).
+        interactions: dict name -> :class:`InteractionResult` (energies and loads at the
+            integration points of the final state, energy per step).
+        couplings: dict name -> :class:`CouplingResult` (force, moment, gap of the final
+            state, and per step).
         residual_norms, increment_norms: lists (per step) of numpy arrays (per Newton
             iteration).
         beams: dict beam name -> :class:`BeamResult`.
-        reactions: list of dicts {beam, node, force (3,), moment (3,)} at the supports.
+        reactions: list of dicts {beam, node, force (3,), moment (3,)} at the supports
+            (final state; per step in steps[k]["reactions"]).
         log: the Newton log text (also printed if run with quiet=False).
         out_dir, pvd_path: where result.json and the ParaView series were written (or None).
     """
@@ -94,7 +156,11 @@ class Result:
         self.steps = outcome.steps
         self.load_factors = np.array([s["load_factor"] for s in self.steps], dtype=float)
         self.energies = np.array([s["energy"] for s in self.steps], dtype=float)
-        self.interaction_energies = np.zeros(len(self.steps))
+        self.interaction_energies = np.array(
+            [sum(i["energy"] for i in s["interactions"]) for s in self.steps], dtype=float)
+        self.interactions = {d["name"]: InteractionResult(d, self.steps)
+                             for d in outcome.interactions}
+        self.couplings = {d["name"]: CouplingResult(d, self.steps) for d in outcome.couplings}
         self.iterations = np.array([s["iterations"] for s in self.steps], dtype=int)
         self.seconds = np.array([s["seconds"] for s in self.steps], dtype=float)
         self.residual_norms = [s["residual_norms"] for s in self.steps]

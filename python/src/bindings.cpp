@@ -191,6 +191,66 @@ py::dict beam_dict(const model::BeamSnapshot& b) {
   return d;
 }
 
+py::dict reaction_dict(const model::Reaction& r) {
+  py::dict d;
+  d["beam"] = r.beam;
+  d["node"] = r.node;
+  d["force"] = rows({r.force}).attr("reshape")(3);
+  d["moment"] = rows({r.moment}).attr("reshape")(3);
+  return d;
+}
+
+Array vector6(const Eigen::Matrix<double, 6, 1>& v) {
+  return vector1(std::vector<double>(v.data(), v.data() + 6));
+}
+
+// The keys of a coupling shared by the final record and the step summary.
+template <typename C>
+py::dict coupling_dict(const C& c) {
+  py::dict d;
+  d["name"] = c.name;
+  d["force"] = rows({c.force}).attr("reshape")(3);
+  d["moment"] = rows({c.moment}).attr("reshape")(3);
+  d["gap"] = vector6(c.gap);
+  d["position_a"] = rows({c.position_a}).attr("reshape")(3);
+  d["position_b"] = rows({c.position_b}).attr("reshape")(3);
+  d["energy"] = c.energy;
+  return d;
+}
+
+py::dict interaction_step_dict(const model::InteractionStep& i) {
+  py::dict d;
+  d["name"] = i.name;
+  d["energy"] = i.energy;
+  d["element_pairs"] = i.element_pairs;
+  d["section_pairs"] = i.section_pairs;
+  return d;
+}
+
+py::dict interaction_dict(const model::InteractionRecord& r) {
+  py::dict d = interaction_step_dict(model::step_summary(r));
+  d["points"] = rows(r.points);
+  d["forces"] = rows(r.forces);
+  d["moments"] = rows(r.moments);
+  d["energy_densities"] = vector1(r.energies);
+  d["beams"] = r.beams;
+  return d;
+}
+
+py::dict coupling_record_dict(const model::CouplingRecord& c) {
+  py::dict d = coupling_dict(c);
+  d["method"] = c.method;
+  return d;
+}
+
+// A Python list of the dicts `to_dict` makes of `items`.
+template <typename V, typename F>
+py::list list_of(const V& items, F to_dict) {
+  py::list l;
+  for (const auto& x : items) l.append(to_dict(x));
+  return l;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_sectio, m) {
@@ -236,29 +296,25 @@ PYBIND11_MODULE(_sectio, m) {
                                  d["increment_norms"] = vector1(s.increment_norms);
                                  d["energy"] = s.energy;
                                  d["seconds"] = s.seconds;
+                                 d["reactions"] = list_of(s.reactions, reaction_dict);
+                                 d["interactions"] = list_of(s.interactions, interaction_step_dict);
+                                 d["couplings"] =
+                                     list_of(s.couplings, coupling_dict<model::CouplingStep>);
                                  l.append(d);
                                }
                                return l;
                              })
-      .def_property_readonly("beams",
-                             [](const PyOutcome& p) {
-                               py::list l;
-                               for (const auto& b : p.o.result.final_state) l.append(beam_dict(b));
-                               return l;
-                             })
-      .def_property_readonly("reactions",
-                             [](const PyOutcome& p) {
-                               py::list l;
-                               for (const auto& r : p.o.result.reactions) {
-                                 py::dict d;
-                                 d["beam"] = r.beam;
-                                 d["node"] = r.node;
-                                 d["force"] = rows({r.force}).attr("reshape")(3);
-                                 d["moment"] = rows({r.moment}).attr("reshape")(3);
-                                 l.append(d);
-                               }
-                               return l;
-                             })
+      .def_property_readonly(
+          "beams", [](const PyOutcome& p) { return list_of(p.o.result.final_state, beam_dict); })
+      .def_property_readonly(
+          "reactions",
+          [](const PyOutcome& p) { return list_of(p.o.result.reactions, reaction_dict); })
+      .def_property_readonly(
+          "interactions",
+          [](const PyOutcome& p) { return list_of(p.o.result.interactions, interaction_dict); })
+      .def_property_readonly(
+          "couplings",
+          [](const PyOutcome& p) { return list_of(p.o.result.couplings, coupling_record_dict); })
       .def("to_json", [](const PyOutcome& p) { return io::result_to_json(p.o.result).dump(); },
            "result.json's document as JSON text.");
 

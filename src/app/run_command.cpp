@@ -115,17 +115,7 @@ solve::RestartPoint read_restart(const std::string& path, const std::string& mod
       const auto m = r.at("multipliers").get<std::vector<double>>();
       p.state.lambda = Eigen::Map<const Eigen::VectorXd>(m.data(), Eigen::Index(m.size()));
     }
-    for (const auto& s : j.at("steps")) {
-      model::StepRecord rec;
-      rec.step = s.at("step").get<int>();
-      rec.load_factor = s.at("load_factor").get<double>();
-      rec.iterations = s.at("iterations").get<int>();
-      rec.residual_norms = s.at("residual_norms").get<std::vector<double>>();
-      rec.increment_norms = s.at("increment_norms").get<std::vector<double>>();
-      rec.energy = s.at("energy").get<double>();
-      rec.seconds = s.at("seconds").get<double>();
-      p.history.push_back(rec);
-    }
+    for (const auto& s : j.at("steps")) p.history.push_back(io::step_from_json(s));
   } catch (const std::exception& e) {
     throw std::runtime_error("cannot restart from " + path + ": " + e.what());
   }
@@ -255,7 +245,12 @@ RunOutcome run_model_definition(const model::ModelDefinition& def, const std::st
     const bool last = lf >= 1.0 - 1e-12;
     if (rec.step % every != 0 && !last) return;
     try {
-      vtu->write_step(rec.step, lf, fe->snapshot(state, def.output.subdivisions));
+      // Interaction output of this state for the VTU parts (one assembly without tangent).
+      std::vector<model::InteractionRecord> interactions;
+      std::vector<model::CouplingRecord> couplings;
+      if (fe->has_interactions()) fe->interaction_output(state, interactions, couplings);
+      vtu->write_step(rec.step, lf, fe->snapshot(state, def.output.subdivisions), interactions,
+                      couplings);
       merge_pvd(vtu->pvd_path(), earlier_pvd);
       last_written = rec.step;
     } catch (const std::exception& e) {
@@ -283,7 +278,8 @@ RunOutcome run_model_definition(const model::ModelDefinition& def, const std::st
       if (vtu && write_error.empty() && !outcome.result.steps.empty() &&
           last_written != outcome.result.steps.back().step) {
         vtu->write_step(outcome.result.steps.back().step, outcome.load_factor,
-                        outcome.result.final_state);
+                        outcome.result.final_state, outcome.result.interactions,
+                        outcome.result.couplings);
         merge_pvd(vtu->pvd_path(), earlier_pvd);
       }
       if (!write_error.empty()) throw std::runtime_error(write_error);

@@ -45,8 +45,68 @@ void write_file_atomically(const std::string& path, const std::string& content) 
 namespace {
 
 nlohmann::json vec(const Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+nlohmann::json vec6(const Eigen::Matrix<double, 6, 1>& v) {
+  return nlohmann::json::array({v(0), v(1), v(2), v(3), v(4), v(5)});
+}
+Vec3 vec_of(const nlohmann::json& j) {
+  if (!j.is_array() || j.size() != 3) throw std::runtime_error("expected a 3-vector");
+  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+}
+Eigen::Matrix<double, 6, 1> vec6_of(const nlohmann::json& j) {
+  if (!j.is_array() || j.size() != 6) throw std::runtime_error("expected a 6-vector");
+  Eigen::Matrix<double, 6, 1> v;
+  for (int i = 0; i < 6; ++i) v(i) = j[i].get<double>();
+  return v;
+}
+
+nlohmann::json reactions_json(const std::vector<model::Reaction>& rs) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& re : rs)
+    a.push_back({{"beam", re.beam},
+                 {"node", re.node},
+                 {"force", vec(re.force)},
+                 {"moment", vec(re.moment)}});
+  return a;
+}
+
+// The coupling keys shared by the final state and the steps.
+nlohmann::json coupling_json(const std::string& name, const Vec3& force, const Vec3& moment,
+                             const Eigen::Matrix<double, 6, 1>& gap, const Vec3& a, const Vec3& b,
+                             double energy) {
+  return {{"name", name},     {"force", vec(force)},  {"moment", vec(moment)},
+          {"gap", vec6(gap)}, {"position_a", vec(a)}, {"position_b", vec(b)},
+          {"energy", energy}};
+}
 
 }  // namespace
+
+model::StepRecord step_from_json(const nlohmann::json& s) {
+  model::StepRecord rec;
+  rec.step = s.at("step").get<int>();
+  rec.load_factor = s.at("load_factor").get<double>();
+  rec.iterations = s.at("iterations").get<int>();
+  rec.residual_norms = s.at("residual_norms").get<std::vector<double>>();
+  rec.increment_norms = s.at("increment_norms").get<std::vector<double>>();
+  rec.energy = s.at("energy").get<double>();
+  rec.seconds = s.at("seconds").get<double>();
+  // Keys added with issue 4 are optional (result.json of earlier versions).
+  if (s.contains("reactions"))
+    for (const auto& r : s.at("reactions"))
+      rec.reactions.push_back({r.at("beam").get<std::string>(), r.at("node").get<int>(),
+                               vec_of(r.at("force")), vec_of(r.at("moment"))});
+  if (s.contains("interactions"))
+    for (const auto& i : s.at("interactions"))
+      rec.interactions.push_back({i.at("name").get<std::string>(), i.at("energy").get<double>(),
+                                  i.at("element_pairs").get<int>(),
+                                  i.at("section_pairs").get<int>()});
+  if (s.contains("couplings"))
+    for (const auto& c : s.at("couplings"))
+      rec.couplings.push_back({c.at("name").get<std::string>(), vec_of(c.at("force")),
+                               vec_of(c.at("moment")), vec6_of(c.at("gap")),
+                               vec_of(c.at("position_a")), vec_of(c.at("position_b")),
+                               c.at("energy").get<double>()});
+  return rec;
+}
 
 nlohmann::json result_to_json(const model::RunResult& r) {
   using nlohmann::json;
@@ -58,13 +118,31 @@ nlohmann::json result_to_json(const model::RunResult& r) {
   j["message"] = r.message;
   json steps = json::array();
   for (const auto& s : r.steps) {
-    steps.push_back({{"step", s.step},
-                     {"load_factor", s.load_factor},
-                     {"iterations", s.iterations},
-                     {"residual_norms", s.residual_norms},
-                     {"increment_norms", s.increment_norms},
-                     {"energy", s.energy},
-                     {"seconds", s.seconds}});
+    json st = {{"step", s.step},
+               {"load_factor", s.load_factor},
+               {"iterations", s.iterations},
+               {"residual_norms", s.residual_norms},
+               {"increment_norms", s.increment_norms},
+               {"energy", s.energy},
+               {"seconds", s.seconds},
+               {"reactions", reactions_json(s.reactions)}};
+    if (!s.interactions.empty()) {
+      json a = json::array();
+      for (const auto& i : s.interactions)
+        a.push_back({{"name", i.name},
+                     {"energy", i.energy},
+                     {"element_pairs", i.element_pairs},
+                     {"section_pairs", i.section_pairs}});
+      st["interactions"] = a;
+    }
+    if (!s.couplings.empty()) {
+      json a = json::array();
+      for (const auto& c : s.couplings)
+        a.push_back(
+            coupling_json(c.name, c.force, c.moment, c.gap, c.position_a, c.position_b, c.energy));
+      st["couplings"] = a;
+    }
+    steps.push_back(st);
   }
   j["steps"] = steps;
   json beams = json::array();
@@ -105,13 +183,31 @@ nlohmann::json result_to_json(const model::RunResult& r) {
                      {"gauss_points", gauss}});
   }
   j["final_state"] = beams;
-  json reactions = json::array();
-  for (const auto& re : r.reactions)
-    reactions.push_back({{"beam", re.beam},
-                         {"node", re.node},
-                         {"force", vec(re.force)},
-                         {"moment", vec(re.moment)}});
-  j["reactions"] = reactions;
+  j["reactions"] = reactions_json(r.reactions);
+  json interactions = json::array();
+  for (const auto& in : r.interactions) {
+    // loads per unit length at the integration points, acting on the section
+    json points = json::array();
+    for (std::size_t p = 0; p < in.points.size(); ++p)
+      points.push_back({{"beam", p < in.beams.size() ? in.beams[p] : std::string()},
+                        {"position", vec(in.points[p])},
+                        {"energy_density", p < in.energies.size() ? in.energies[p] : 0.0},
+                        {"force", vec(p < in.forces.size() ? in.forces[p] : Vec3::Zero())},
+                        {"moment", vec(p < in.moments.size() ? in.moments[p] : Vec3::Zero())}});
+    interactions.push_back({{"name", in.name},
+                            {"energy", in.energy},
+                            {"element_pairs", in.element_pairs},
+                            {"section_pairs", in.section_pairs},
+                            {"points", points}});
+  }
+  j["interactions"] = interactions;
+  json couplings = json::array();
+  for (const auto& c : r.couplings) {
+    json cj = coupling_json(c.name, c.force, c.moment, c.gap, c.position_a, c.position_b, c.energy);
+    cj["method"] = c.method;
+    couplings.push_back(cj);
+  }
+  j["couplings"] = couplings;
   return j;
 }
 
@@ -124,6 +220,7 @@ void write_result_json(const std::string& path, const model::RunResult& result) 
 namespace {
 
 constexpr int kVtkVertex = 1;
+constexpr int kVtkLine = 3;
 constexpr int kVtkPolyLine = 4;
 constexpr int kVtkQuad = 9;
 constexpr int kSectionOutlinePoints = 16;  // points per section outline of the surface file
@@ -137,8 +234,17 @@ struct Grid {
   std::vector<std::pair<std::string, std::vector<double>>> point_scalars;
   std::vector<std::pair<std::string, std::vector<long>>> point_ints;
   std::vector<std::pair<std::string, std::vector<long>>> cell_ints;
+  std::vector<std::pair<std::string, std::vector<Vec3>>> cell_vectors;
+  std::vector<std::pair<std::string, std::vector<double>>> cell_scalars;
   std::string normals;  // name of the point vector array marked as Normals (or empty)
 };
+
+// A point of `g` with a vertex cell of its own.
+void add_vertex(Grid& g, const Vec3& x) {
+  g.cells.push_back({static_cast<long>(g.points.size())});
+  g.types.push_back(kVtkVertex);
+  g.points.push_back(x);
+}
 
 void vectors(std::ostringstream& s, const std::string& name, const std::vector<Vec3>& v) {
   s << "        <DataArray type=\"Float64\" Name=\"" << name
@@ -173,6 +279,8 @@ std::string to_vtu(const Grid& g, int step, double load_factor) {
   for (const auto& [n, v] : g.point_ints) scalars(s, "Int64", n, v);
   s << "      </PointData>\n      <CellData>\n";
   for (const auto& [n, v] : g.cell_ints) scalars(s, "Int64", n, v);
+  for (const auto& [n, v] : g.cell_vectors) vectors(s, n, v);
+  for (const auto& [n, v] : g.cell_scalars) scalars(s, "Float64", n, v);
   s << "      </CellData>\n      <Points>\n";
   vectors(s, "Points", g.points);
   s << "      </Points>\n      <Cells>\n";
@@ -321,6 +429,61 @@ Grid section_surface_of(const Grid& curve, const std::vector<double> half_width[
   return s;
 }
 
+// Integration points of all interactions as vertices, with the loads per unit length
+// acting on the section there (model::InteractionRecord).
+Grid interaction_grid(const std::vector<model::InteractionRecord>& interactions,
+                      const std::vector<model::BeamSnapshot>& beams) {
+  Grid g;
+  std::vector<Vec3> force, moment;
+  std::vector<double> energy;
+  std::vector<long> beam, which;
+  for (std::size_t i = 0; i < interactions.size(); ++i) {
+    const auto& in = interactions[i];
+    for (std::size_t p = 0; p < in.points.size(); ++p) {
+      add_vertex(g, in.points[p]);
+      energy.push_back(p < in.energies.size() ? in.energies[p] : 0.0);
+      force.push_back(p < in.forces.size() ? in.forces[p] : Vec3::Zero());
+      moment.push_back(p < in.moments.size() ? in.moments[p] : Vec3::Zero());
+      long b = -1;  // index of the beam in the snapshot list (as in the other parts)
+      for (std::size_t k = 0; k < beams.size() && p < in.beams.size(); ++k)
+        if (beams[k].name == in.beams[p]) b = static_cast<long>(k);
+      beam.push_back(b);
+      which.push_back(static_cast<long>(i));
+    }
+  }
+  g.point_vectors = {{"force", force}, {"moment", moment}};
+  g.point_scalars = {{"energy_density", energy}};
+  g.point_ints = {{"beam", beam}, {"interaction", which}};
+  return g;
+}
+
+// One line a -> b per coupling, with the force and moment on section b as cell data.
+Grid coupling_grid(const std::vector<model::CouplingRecord>& couplings) {
+  Grid g;
+  std::vector<Vec3> force, moment, gap_r, gap_psi;
+  std::vector<double> energy;
+  std::vector<long> which, lagrange;
+  for (std::size_t c = 0; c < couplings.size(); ++c) {
+    const auto& r = couplings[c];
+    const long a = static_cast<long>(g.points.size());
+    g.points.push_back(r.position_a);
+    g.points.push_back(r.position_b);
+    g.cells.push_back({a, a + 1});
+    g.types.push_back(kVtkLine);
+    force.push_back(r.force);
+    moment.push_back(r.moment);
+    gap_r.push_back(r.gap.head<3>());
+    gap_psi.push_back(r.gap.tail<3>());
+    energy.push_back(r.energy);
+    which.push_back(static_cast<long>(c));
+    lagrange.push_back(r.method == "lagrange" ? 1 : 0);
+  }
+  g.cell_vectors = {{"force", force}, {"moment", moment}, {"gap_R", gap_r}, {"gap_Psi", gap_psi}};
+  g.cell_scalars = {{"energy", energy}};
+  g.cell_ints = {{"coupling", which}, {"lagrange", lagrange}};
+  return g;
+}
+
 }  // namespace
 
 VtuSeriesWriter::VtuSeriesWriter(std::string output_dir, std::string basename)
@@ -331,11 +494,13 @@ VtuSeriesWriter::VtuSeriesWriter(std::string output_dir, std::string basename)
 std::string VtuSeriesWriter::pvd_path() const { return (fs::path(dir_) / (base_ + ".pvd")).string(); }
 
 void VtuSeriesWriter::write_step(int step, double load_factor,
-                                 const std::vector<model::BeamSnapshot>& beams) {
+                                 const std::vector<model::BeamSnapshot>& beams,
+                                 const std::vector<model::InteractionRecord>& interactions,
+                                 const std::vector<model::CouplingRecord>& couplings) {
   std::ostringstream num;
   num << std::setw(5) << std::setfill('0') << step;
-  const std::string names[3] = {"curve", "nodes", "gauss"};
-  Grid grids[3];
+  std::vector<std::string> names = {"curve", "nodes", "gauss"};
+  std::vector<Grid> grids(3);
   Grid surface;
 
   {  // centerline
@@ -368,9 +533,7 @@ void VtuSeriesWriter::write_step(int step, double load_factor,
     for (std::size_t b = 0; b < beams.size(); ++b) {
       const auto& s = beams[b];
       for (std::size_t i = 0; i < s.x.size(); ++i) {
-        g.cells.push_back({static_cast<long>(g.points.size())});
-        g.types.push_back(kVtkVertex);
-        g.points.push_back(s.x[i]);
+        add_vertex(g, s.x[i]);
         disp.push_back(i < s.X.size() ? Vec3(s.x[i] - s.X[i]) : Vec3::Zero());
         const Mat3 R = i < s.R.size() ? s.R[i] : Mat3::Identity();
         for (int c = 0; c < 3; ++c) triad[c].push_back(R.col(c));
@@ -391,9 +554,7 @@ void VtuSeriesWriter::write_step(int step, double load_factor,
       const auto& s = beams[b];
       for (std::size_t k = 0; k < s.gauss.size(); ++k) {
         const auto& gp = s.gauss[k];
-        g.cells.push_back({static_cast<long>(g.points.size())});
-        g.types.push_back(kVtkVertex);
-        g.points.push_back(gp.position);
+        add_vertex(g, gp.position);
         F.push_back(gp.F);
         M.push_back(gp.M);
         Gam.push_back(gp.Gamma);
@@ -410,8 +571,18 @@ void VtuSeriesWriter::write_step(int step, double load_factor,
     g.point_ints = {{"beam", beam_of}, {"element", elem}};
   }
 
+  // Parts 3 and 4 (or 3): only for models with interactions / couplings.
+  if (!interactions.empty()) {
+    names.push_back("interaction");
+    grids.push_back(interaction_grid(interactions, beams));
+  }
+  if (!couplings.empty()) {
+    names.push_back("couplings");
+    grids.push_back(coupling_grid(couplings));
+  }
+
   last_files_.clear();
-  for (int p = 0; p < 3; ++p) {
+  for (int p = 0; p < static_cast<int>(grids.size()); ++p) {
     const std::string file = base_ + "_" + names[p] + "_" + num.str() + ".vtu";
     const std::string path = (fs::path(dir_) / file).string();
     write_file_atomically(path, to_vtu(grids[p], step, load_factor));
@@ -421,7 +592,7 @@ void VtuSeriesWriter::write_step(int step, double load_factor,
     entries_.push_back({load_factor, p, file, names[p]});
   }
   // The section surface is a file series of its own, not a part of the .pvd: the .pvd
-  // keeps exactly the parts curve, nodes, gauss.
+  // keeps exactly the parts curve, nodes, gauss (and interaction, couplings).
   last_surface_file_.clear();
   if (!surface.points.empty()) {
     last_surface_file_ = (fs::path(dir_) / (base_ + "_surface_" + num.str() + ".vtu")).string();

@@ -3,7 +3,7 @@
 // (.pvd + .vtu per step). Every file is written atomically: the text goes to
 // `name.tmp` in the same directory, is flushed and synced, and is then renamed over
 // `name`, so an interrupted run never leaves a half-written file behind.
-// Layouts are documented in docs/model-file.md ("Results").
+// Layouts are documented in docs/results.md.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -18,6 +18,9 @@ void write_file_atomically(const std::string& path, const std::string& content);
 // The JSON document written by write_result_json.
 nlohmann::json result_to_json(const model::RunResult& result);
 void write_result_json(const std::string& path, const model::RunResult& result);
+// One entry of result.json's "steps" read back (restart). Keys added later (reactions,
+// interactions, couplings) are optional. Throws nlohmann::json / std::runtime_error.
+model::StepRecord step_from_json(const nlohmann::json& step);
 
 // ParaView series in `output_dir` (created if missing). Each write_step writes three
 // ASCII XML UnstructuredGrid files, registered in `<basename>.pvd` as parts of the
@@ -25,6 +28,13 @@ void write_result_json(const std::string& path, const model::RunResult& result);
 //   part 0  <basename>_curve_<step>.vtu  smooth centerline, one polyline per element
 //   part 1  <basename>_nodes_<step>.vtu  nodes as vertex cells, with triads
 //   part 2  <basename>_gauss_<step>.vtu  Gauss points as vertex cells, F, M, Gamma, Omega
+// and, for a model with interactions and/or couplings (non-empty record lists), the next
+// parts
+//   part 3  <basename>_interaction_<step>.vtu  integration points of all interactions as
+//           vertices: energy_density, force, moment (per unit length, on the section),
+//           beam, interaction
+//   part 3/4 <basename>_couplings_<step>.vtu  one line a -> b per coupling, cell data
+//           force, moment (on section b), gap_R, gap_Psi, energy, coupling, lagrange
 // and then rewrites the .pvd atomically, so that it is valid after every step.
 // The curve carries the section's semi-axes (half_width2, half_width3, section_axis2/3 =
 // half widths times g2/g3) and marks g2 as its Normals, so ParaView's Ribbon / Tube filters
@@ -37,10 +47,13 @@ class VtuSeriesWriter {
   // Whether write_step also writes the section surface file (default: false).
   void set_write_surface(bool on) { write_surface_ = on; }
 
-  void write_step(int step, double load_factor, const std::vector<model::BeamSnapshot>& beams);
+  void write_step(int step, double load_factor, const std::vector<model::BeamSnapshot>& beams,
+                  const std::vector<model::InteractionRecord>& interactions = {},
+                  const std::vector<model::CouplingRecord>& couplings = {});
 
   std::string pvd_path() const;
-  // Files of the most recent step: curve, nodes, gauss (empty before the first step).
+  // Files of the most recent step: curve, nodes, gauss[, interaction][, couplings]
+  // (empty before the first step).
   const std::vector<std::string>& last_files() const { return last_files_; }
   // Section surface file of the most recent step (empty if none was written).
   const std::string& last_surface_file() const { return last_surface_file_; }

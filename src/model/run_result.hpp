@@ -6,8 +6,30 @@
 #include <vector>
 
 #include "beam/simo_reissner_element.hpp"
+#include "model/couplings.hpp"  // CouplingRecord (and InteractionRecord)
 
 namespace sectio::model {
+
+struct Reaction {
+  std::string beam;
+  int node = 0;
+  Eigen::Vector3d force{0, 0, 0}, moment{0, 0, 0};
+};
+
+// Per load step, the few numbers of an interaction and of a coupling (the full records,
+// with the loads at every integration point, are kept for the final state only).
+struct InteractionStep {
+  std::string name;
+  double energy = 0;
+  int element_pairs = 0, section_pairs = 0;
+};
+struct CouplingStep {
+  std::string name;
+  Eigen::Vector3d force{0, 0, 0}, moment{0, 0, 0};  // ON section b (CouplingRecord)
+  Eigen::Matrix<double, 6, 1> gap = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Vector3d position_a{0, 0, 0}, position_b{0, 0, 0};
+  double energy = 0;
+};
 
 struct StepRecord {
   int step = 0;
@@ -17,6 +39,11 @@ struct StepRecord {
   std::vector<double> increment_norms;  // per Newton iteration
   double energy = 0;                    // total potential energy at the converged state
   double seconds = 0;
+  // Support reactions at the converged state (as RunResult::reactions), so that a
+  // force-displacement curve of a prescribed end needs result.json only.
+  std::vector<Reaction> reactions;
+  std::vector<InteractionStep> interactions;  // empty unless the model has interactions
+  std::vector<CouplingStep> couplings;        // empty unless the model has couplings
 };
 
 struct BeamSnapshot {
@@ -35,12 +62,6 @@ struct BeamSnapshot {
   Eigen::Vector2d section_semi_axes{0, 0};
 };
 
-struct Reaction {
-  std::string beam;
-  int node = 0;
-  Eigen::Vector3d force{0, 0, 0}, moment{0, 0, 0};
-};
-
 struct RunResult {
   std::string title;
   std::string status = "converged";  // or "failed"
@@ -48,6 +69,17 @@ struct RunResult {
   std::vector<StepRecord> steps;           // converged steps only
   std::vector<BeamSnapshot> final_state;   // last converged state
   std::vector<Reaction> reactions;         // at supports, last converged state
+  // Interactions and couplings at the last converged state (empty without them).
+  std::vector<InteractionRecord> interactions;
+  std::vector<CouplingRecord> couplings;
 };
+
+// The per-step summary of full records.
+inline InteractionStep step_summary(const InteractionRecord& r) {
+  return {r.name, r.energy, r.element_pairs, r.section_pairs};
+}
+inline CouplingStep step_summary(const CouplingRecord& r) {
+  return {r.name, r.force, r.moment, r.gap, r.position_a, r.position_b, r.energy};
+}
 
 }  // namespace sectio::model

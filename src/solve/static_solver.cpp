@@ -291,6 +291,11 @@ StaticSolution solve_static(const model::BeamModel& model, const StaticSolverOpt
     model.assemble_internal(sol.state, f_int, nullptr);
     last_residual = f_int - lambda * model.external_load();
   }
+  // Interaction and coupling records of sol.state (one assembly without tangent, only
+  // for models that have them); `records_current` says whether they belong to sol.state.
+  std::vector<model::InteractionRecord> interaction_records;
+  std::vector<model::CouplingRecord> coupling_records;
+  bool records_current = false;
   bool interrupted = false;
   while (lambda < 1.0 - 1e-12) {
     if (options.stop_after_steps > 0 && step_number >= options.stop_after_steps) {
@@ -323,6 +328,14 @@ StaticSolution solve_static(const model::BeamModel& model, const StaticSolverOpt
       rec.increment_norms = rep.increment_norms;
       rec.energy = rep.energy;
       rec.seconds = seconds;
+      rec.reactions = model.reactions(last_residual);
+      if (model.has_interactions()) {
+        model.interaction_output(sol.state, interaction_records, coupling_records);
+        for (const auto& r : interaction_records)
+          rec.interactions.push_back(model::step_summary(r));
+        for (const auto& r : coupling_records) rec.couplings.push_back(model::step_summary(r));
+      }
+      records_current = true;
       sol.result.steps.push_back(rec);
       log << "  converged in " << rep.iterations << " iterations, energy "
           << format("%.10g", rep.energy) << ", " << format("%.3f", seconds * 1e3) << " ms\n";
@@ -348,6 +361,14 @@ StaticSolution solve_static(const model::BeamModel& model, const StaticSolverOpt
   sol.load_factor = lambda;
   sol.step_size = step;
   sol.result.reactions = model.reactions(last_residual);
+  if (model.has_interactions()) {
+    // No converged step in this call (a restart at its end, or a failing first step):
+    // the records are those of the state the run ends in.
+    if (!records_current)
+      model.interaction_output(sol.state, interaction_records, coupling_records);
+    sol.result.interactions = std::move(interaction_records);
+    sol.result.couplings = std::move(coupling_records);
+  }
   if (sol.result.status != "failed" && !interrupted) {
     sol.result.message = "converged to load factor 1 in " + std::to_string(step_number) + " steps";
   }
