@@ -7,10 +7,11 @@
 # tests/examples/test_adhesion_pulloff.cpp; see README.md for the curve and the checks.
 #
 # `sectio run` steps the displacement (displacement control): it passes the peak force and
-# follows the peeling branch, but stops at the snap-off (exit 3, every converged step kept),
-# a snap-back in the prescribed displacement. The path through the snap-off needs the
-# arc-length solver (src/solve/arc_length.hpp), used by the test; its model-file keys are
-# proposed in README.md and not read yet.
+# follows the peeling branch up to a grip displacement of 0.16, just before the first snap
+# (the peel front jumps to the free end at 0.1766, a snap-back in the prescribed
+# displacement, where displacement control stops with exit 3). The path through both snaps
+# needs the arc-length solver (src/solve/arc_length.hpp), used by the test; its model-file
+# keys are proposed in README.md and not read yet.
 title: Adhesion and pull-off of a fiber (Lennard-Jones, small-gap SSIP)
 beams:
   - name: fiber
@@ -36,7 +37,7 @@ interactions:
     segments: 1
     cutoff: 0.2
 prescribed:
-  - {beam: fiber, at: start, dof: uy, value: 0.6}    # the grip moves by 0.6 * load factor
+  - {beam: fiber, at: start, dof: uy, value: 0.16}   # the grip moves by 0.16 * load factor
 supports:
   - {beam: fiber, at: start, fix: [ux, uz, rx, ry, rz]}   # clamped grip, free to move in y
   - {beam: substrate, at: 0, fix: all}
@@ -96,5 +97,5 @@ supports:
   - {beam: substrate, at: 54, fix: all}
   - {beam: substrate, at: 55, fix: all}
   - {beam: substrate, at: 56, fix: all}
-solver: {load_steps: 300, max_iterations: 25, residual_tolerance: 1.0e-8, max_cutbacks: 6}
+solver: {load_steps: 32, max_iterations: 25, residual_tolerance: 1.0e-8, max_cutbacks: 6}
 output: {vtu: true, every: 10}
