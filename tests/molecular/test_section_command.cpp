@@ -269,8 +269,8 @@ TEST(SectionCommand, SsipBadChoicesNameTheKeyAndExitTwo) {
        "law: {type: debye, k: 1, debye_length: 0.5}\n" + pose + "ssip: large_separation\n",
        "ssip", "power law"},
       {"section1: {shape: circle, radius: 0.5}\nsection2: {shape: circle, radius: 0.4}\n"
-       "law: {type: power, k: 1, m: 12}\n" + pose + "ssip: small_gap\n",
-       "ssip", "m = 6"},
+       "law: {type: coulomb, k: 1}\n" + pose + "ssip: small_gap\n",
+       "ssip", "m > 3.5"},
       {disks + "R21: [0, 0.8, 0]\nssip: small_gap\n", "ssip", "overlap"},
   };
   for (std::size_t i = 0; i < bad.size(); ++i) {
