@@ -1,5 +1,6 @@
 #include "model/network_generator.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <charconv>
 #include <chrono>
