@@ -258,7 +258,7 @@ double BeamModel::assemble_internal(const NodalState& state, Eigen::VectorXd& f_
       xe[a] = state.x[me.nodes[a]];
       re[a] = state.q[me.nodes[a]].toRotationMatrix();
     }
-    if (!me.elastic) {
+    if (!me.elastic || (!owned_.empty() && !owned_[e])) {
       r[e].setZero(6 * n);
       if (insert) k[e].setZero(6 * n, 6 * n);
       continue;
@@ -283,6 +283,7 @@ double BeamModel::assemble_internal(const NodalState& state, Eigen::VectorXd& f_
   double total = 0;
   std::vector<int> dofs;
   for (int e = 0; e < ne; ++e) {
+    if (!owned_.empty() && !owned_[e]) continue;
     const ModelElement& me = elements_[e];
     total += energy[e];
     dofs.resize(6 * me.nodes.size());
@@ -298,9 +299,56 @@ double BeamModel::assemble_internal(const NodalState& state, Eigen::VectorXd& f_
     for (std::size_t a = 0; a < ls.dofs.size(); ++a) f_int(ls.dofs[a]) += ls.residual(a);
     if (insert) (*insert)(ls.dofs, ls.tangent);
   };
-  for (const Interaction& in : interactions_) total += in.assemble(state, insert != nullptr, add, nullptr);
-  for (const Coupling& c : couplings_) total += c.assemble(state, insert != nullptr, add, nullptr);
+  const std::vector<char>* owned = owned_.empty() ? nullptr : &owned_;
+  for (const Interaction& in : interactions_)
+    total += in.assemble(state, insert != nullptr, add, nullptr, owned);
+  for (const Coupling& c : couplings_)
+    if (!owned || (*owned)[c.element_a()]) total += c.assemble(state, insert != nullptr, add, nullptr);
   return total;
+}
+
+void BeamModel::set_partition(int rank, int size) {
+  if (size < 1 || rank < 0 || rank >= size)
+    throw std::invalid_argument("partition: rank " + std::to_string(rank) + " of " +
+                                std::to_string(size));
+  owned_.clear();
+  owned_nodes_ = {0, num_nodes()};
+  if (size == 1) return;
+  // Contiguous blocks of beams with about the same number of elements: fibres stay whole,
+  // so most element pairs and cross-links of a compact network stay inside a block. Beam b
+  // goes to the rank whose share [r ne / size, (r + 1) ne / size) holds its middle element.
+  const long ne = std::max<long>(1, static_cast<long>(elements_.size()));
+  owned_.assign(elements_.size(), 0);
+  int first = 0, end = 0;  // owned nodes; an empty block sits after the previous one
+  long done = 0;
+  for (const BeamPart& p : beams_) {
+    const long twice_middle = 2 * done + p.num_elements;
+    const int owner = static_cast<int>(std::min<long>(size - 1, twice_middle * size / (2 * ne)));
+    done += p.num_elements;
+    if (owner < rank) first = end = p.first_node + p.num_nodes;
+    if (owner != rank) continue;
+    end = p.first_node + p.num_nodes;
+    for (int e = 0; e < p.num_elements; ++e) owned_[p.first_element + e] = 1;
+  }
+  owned_nodes_ = {first, end};
+}
+
+BeamModel::PartitionInfo BeamModel::partition_info() const {
+  PartitionInfo info;
+  std::vector<char> touched(num_nodes(), 0);
+  for (std::size_t e = 0; e < elements_.size(); ++e) {
+    if (!owned_.empty() && !owned_[e]) continue;
+    ++info.elements;
+  }
+  for (const Coupling& c : couplings_) {
+    if (!owned_.empty() && !owned_[c.element_a()]) continue;
+    ++info.couplings;
+    if (c.element_b() >= 0)
+      for (int n : elements_[c.element_b()].nodes) touched[n] = 1;
+  }
+  for (int n = 0; n < num_nodes(); ++n)
+    if (touched[n] && (n < owned_nodes_.first || n >= owned_nodes_.second)) ++info.ghost_nodes;
+  return info;
 }
 
 void BeamModel::interaction_output(const NodalState& state,

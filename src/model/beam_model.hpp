@@ -127,6 +127,21 @@ class BeamModel {
   // Characteristic length (largest beam length), for relative increment norms.
   double characteristic_length() const { return characteristic_length_; }
 
+  // Distributed runs (solve/distributed_solver): rank `rank` of `size` owns a contiguous
+  // block of beams, balanced by element count; assemble_internal then adds only the
+  // elements, element pairs (by their first element) and couplings (by their section a) it
+  // owns, so that the sum over the ranks is the whole system. The state stays complete on
+  // every rank (the ghost layer is everything: see docs/cluster.md). size 1 = everything.
+  void set_partition(int rank, int size);
+  // Owned nodes: [first, end) of the global numbering (beams are numbered in order).
+  std::pair<int, int> owned_nodes() const { return owned_nodes_; }
+  // Element, pair and coupling counts this rank assembles, and the nodes outside its own
+  // that they touch (the ghost layer the interactions need).
+  struct PartitionInfo {
+    int elements = 0, couplings = 0, ghost_nodes = 0;
+  };
+  PartitionInfo partition_info() const;
+
  private:
   int resolve(const NodeRef& ref) const;
 
@@ -145,6 +160,8 @@ class BeamModel {
   std::vector<Interaction> interactions_;
   std::vector<Coupling> couplings_;
   int num_multipliers_ = 0;
+  std::vector<char> owned_;  // per element; empty = all (serial)
+  std::pair<int, int> owned_nodes_{0, 0};
   Eigen::VectorXd f_ext_;
   double characteristic_length_ = 1;
 };

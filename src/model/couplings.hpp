@@ -34,6 +34,10 @@ class Coupling {
            const std::vector<ModelElement>& elements, int first_multiplier);
 
   const std::string& name() const { return def_.name; }
+  // Element of section a (owner of the coupling in a distributed run).
+  int element_a() const { return a_.at.element; }
+  // Element of section b, -1 for a fixed frame.
+  int element_b() const { return b_.fixed ? -1 : b_.at.element; }
   int num_multipliers() const { return def_.method == CouplingDefinition::Method::Lagrange ? nc_ : 0; }
 
   // `multipliers`: the global unknown vector's multiplier part is read at first_multiplier.

@@ -310,7 +310,7 @@ const std::string& Interaction::name() const { return impl_->def.name; }
 
 double Interaction::assemble(const NodalState& state, bool want_tangent,
                              const std::function<void(const LocalSystem&)>& add,
-                             InteractionRecord* record) const {
+                             InteractionRecord* record, const std::vector<char>* owned) const {
   const Impl& im = *impl_;
   const auto& els = *im.elements;
   auto view_of = [&](int ge) {
@@ -400,6 +400,12 @@ double Interaction::assemble(const NodalState& state, bool want_tangent,
     }
   }
 
+  // Distributed run: this rank integrates the pairs whose first element it owns (the
+  // record, written by rank 0 alone, always covers every pair).
+  if (owned && !record)
+    tasks.erase(std::remove_if(tasks.begin(), tasks.end(),
+                               [&](const Task& t) { return !(*owned)[t.ea]; }),
+                tasks.end());
   const int nt = int(tasks.size());
   std::vector<LocalSystem> out(nt);
   std::vector<interaction::PairIntegration> info(nt);

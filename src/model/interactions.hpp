@@ -57,10 +57,11 @@ class Interaction {
   const std::string& name() const;
 
   // One contribution per element pair, over global dofs (6 per node), written through
-  // `add` in a deterministic order. Returns the energy.
+  // `add` in a deterministic order. Returns the energy. With `owned` (per global element,
+  // distributed runs) only pairs whose first element is owned are integrated.
   double assemble(const NodalState& state, bool want_tangent,
                   const std::function<void(const interaction::LocalSystem&)>& add,
-                  InteractionRecord* record) const;
+                  InteractionRecord* record, const std::vector<char>* owned = nullptr) const;
 
  private:
   struct Impl;
