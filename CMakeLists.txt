@@ -18,6 +18,33 @@ find_package(nlohmann_json 3 REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(PkgConfig REQUIRED)
+
+# SuiteSparse UMFPACK (Debian: libsuitesparse-dev) behind Eigen's UmfPackSupport: the
+# "umfpack" linear solver. Required: it is the direct solver for nonsymmetric tangents.
+find_path(UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(UMFPACK_LIBRARY umfpack REQUIRED)
+find_library(SUITESPARSE_AMD_LIBRARY amd REQUIRED)
+find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig REQUIRED)
+
+# PETSc (Debian: petsc-dev, with Open MPI) for the "petsc" linear solver: serial KSP here,
+# distributed solves (solve/distributed). Optional: off, or not found, leaves it out.
+pkg_check_modules(PETSC IMPORTED_TARGET PETSc)
+if(PETSC_FOUND)
+  set(SECTIO_PETSC_DEFAULT ON)
+else()
+  set(SECTIO_PETSC_DEFAULT OFF)
+endif()
+option(SECTIO_WITH_PETSC "Build the PETSc linear solver (needs petsc-dev and MPI)"
+       ${SECTIO_PETSC_DEFAULT})
+if(SECTIO_WITH_PETSC)
+  if(NOT PETSC_FOUND)
+    message(FATAL_ERROR "SECTIO_WITH_PETSC=ON but pkg-config finds no PETSc (apt install petsc-dev)")
+  endif()
+  set(MPI_CXX_SKIP_MPICXX TRUE)  # the C API only (PETSc's headers include mpi.h)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  message(STATUS "PETSc ${PETSC_VERSION}: linear_solver petsc enabled")
+endif()
 
 # The library: every .cpp below src/ except the command-line entry point. Folders are in
 # dependency order (so3 < section < potential < beam < interaction < model < solve < io <
@@ -30,6 +57,13 @@ target_link_libraries(sectio_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::n
                                          CLI11::CLI11 Threads::Threads
                                          OpenMP::OpenMP_CXX)
 target_compile_options(sectio_core PUBLIC -Wall -Wextra)
+target_include_directories(sectio_core SYSTEM PUBLIC ${UMFPACK_INCLUDE_DIR})
+target_link_libraries(sectio_core PUBLIC ${UMFPACK_LIBRARY} ${SUITESPARSE_AMD_LIBRARY}
+                                         ${SUITESPARSE_CONFIG_LIBRARY})
+if(SECTIO_WITH_PETSC)
+  target_compile_definitions(sectio_core PUBLIC SECTIO_HAVE_PETSC)
+  target_link_libraries(sectio_core PUBLIC PkgConfig::PETSC MPI::MPI_CXX)
+endif()
 set_target_properties(sectio_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_executable(sectio src/app/main.cpp)

@@ -23,8 +23,10 @@ configure_asan() {
   # No Python module here: a sanitized extension cannot be loaded into the unsanitized
   # interpreter (undefined __asan/__ubsan symbols); the bindings are covered by ctest in
   # the ordinary build, the library they wrap by everything below.
+  # No PETSc either: Open MPI under ASan reports its own leaks and uninitialized reads
+  # (noise); the PETSc backend is tested in the ordinary build.
   cmake -S "$root" -B "$asan_dir" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DSECTIO_BUILD_BENCHMARKS=OFF \
-    -DSECTIO_BUILD_PYTHON=OFF \
+    -DSECTIO_BUILD_PYTHON=OFF -DSECTIO_WITH_PETSC=OFF \
     -DCMAKE_CXX_COMPILER=clang++ "-DCMAKE_CXX_FLAGS=$san_flags -fsanitize=fuzzer-no-link" \
     "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" \
     "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=address,undefined" \
@@ -40,8 +42,9 @@ run_fuzz() {
   configure_asan
   ninja -C "$asan_dir" -j "$jobs" sectio_core > "$bdir.build.log" 2>&1 || { tail -50 "$bdir.build.log"; return 1; }
   local libs
-  libs="$asan_dir/libsectio_core.a $(pkg-config --libs yaml-cpp 2>/dev/null || echo -lyaml-cpp) -fopenmp -lpthread"
-  local incs="-I$root/src -I/usr/include/eigen3"
+  libs="$asan_dir/libsectio_core.a $(pkg-config --libs yaml-cpp 2>/dev/null || echo -lyaml-cpp)"
+  libs+=" -lumfpack -lamd -lsuitesparseconfig -fopenmp -lpthread"  # UMFPACK backend
+  local incs="-I$root/src -I/usr/include/eigen3 -I/usr/include/suitesparse"
   for t in fuzz_model_reader fuzz_section; do
     stamp "fuzz: linking $t"
     clang++ -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \

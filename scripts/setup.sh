@@ -8,7 +8,8 @@ packages=(build-essential cmake ninja-build pkg-config
           libgtest-dev libgmock-dev libbenchmark-dev
           clang libclang-rt-14-dev valgrind
           python3 python3-numpy python3-vtk9 python3-matplotlib xvfb xauth
-          python3-dev pybind11-dev python3-pytest)
+          python3-dev pybind11-dev python3-pytest
+          libsuitesparse-dev petsc-dev libopenmpi-dev openmpi-bin)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

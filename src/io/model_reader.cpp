@@ -22,6 +22,7 @@
 #include <utility>
 
 #include "io/ssip_input.hpp"
+#include "solve/linear_solver.hpp"  // have_petsc
 
 namespace sectio::io {
 
@@ -106,8 +107,13 @@ const std::vector<std::string> kDofNames = {"ux", "uy", "uz", "rx", "ry", "rz"};
 // Coupling components: material relative coordinates of section b in the frame of section a,
 // R21 (x, y, z) and Psi21 (rx, ry, rz), paper eq. (28), (29).
 const std::vector<std::string> kComponentNames = {"x", "y", "z", "rx", "ry", "rz"};
-// Must match solve::make_linear_solver (src/solve/linear_solver.cpp).
-const std::vector<std::string> kLinearSolvers = {"sparse_lu", "dense_lu"};
+// Must match solve::make_linear_solver and PetscSettings::validate
+// (src/solve/linear_solver.cpp); "petsc" is refused by name in a build without PETSc.
+const std::vector<std::string> kLinearSolvers = {"sparse_lu", "dense_lu", "umfpack", "petsc"};
+const std::vector<std::string> kPetscKsp = {"preonly", "gmres", "fgmres", "bcgs", "cg"};
+const std::vector<std::string> kPetscPc = {"ilu", "asm", "gamg", "lu", "jacobi", "none"};
+const std::vector<std::string> kPetscFactor = {"petsc", "mumps", "superlu", "superlu_dist",
+                                               "umfpack"};
 
 // A mapping with its entries in file order, the key nodes kept for their marks.
 struct Map {
@@ -1163,7 +1169,7 @@ void Reader::solver(const YAML::Node& n, const std::string& path,
                     model::SolverDefinition& s) const {
   const Map m = map(n, path,
                     {"load_steps", "max_iterations", "residual_tolerance", "increment_tolerance",
-                     "max_cutbacks", "min_step", "linear_solver"});
+                     "max_cutbacks", "min_step", "linear_solver", "petsc"});
   const int imax = std::numeric_limits<int>::max();
   if (auto* v = m.find("load_steps")) s.load_steps = integer_in(*v, child(path, "load_steps"), 1, imax);
   if (auto* v = m.find("max_iterations"))
@@ -1178,8 +1184,41 @@ void Reader::solver(const YAML::Node& n, const std::string& path,
     s.min_step = positive(*v, child(path, "min_step"));
     if (s.min_step > 1) fail(*v, child(path, "min_step"), "expected a number in (0, 1], got " + v->Scalar());
   }
-  if (auto* v = m.find("linear_solver"))
+  if (auto* v = m.find("linear_solver")) {
     s.linear_solver = choice(*v, child(path, "linear_solver"), kLinearSolvers);
+    if (s.linear_solver == "petsc" && !solve::have_petsc())
+      fail(*v, child(path, "linear_solver"),
+           "linear solver 'petsc' is not available: this build has no PETSc (install "
+           "petsc-dev and configure with -DSECTIO_WITH_PETSC=ON), use umfpack or sparse_lu");
+  }
+  if (auto* v = m.find("petsc")) {
+    const std::string pp = child(path, "petsc");
+    if (s.linear_solver != "petsc")
+      fail(*v, pp, "petsc settings are used by 'linear_solver: petsc' only (linear_solver is " +
+                       s.linear_solver + ")");
+    const Map pm = map(*v, pp,
+                       {"ksp", "pc", "rtol", "atol", "max_iterations", "restart", "levels",
+                        "factor_solver", "options"});
+    model::SolverDefinition::Petsc& p = s.petsc;
+    p.where = loc(*v);
+    if (auto* e = pm.find("ksp")) p.ksp = choice(*e, child(pp, "ksp"), kPetscKsp);
+    if (auto* e = pm.find("pc")) p.pc = choice(*e, child(pp, "pc"), kPetscPc);
+    if (auto* e = pm.find("rtol")) {
+      p.rtol = positive(*e, child(pp, "rtol"));
+      if (p.rtol >= 1) fail(*e, child(pp, "rtol"), "expected a number in (0, 1), got " + e->Scalar());
+    }
+    if (auto* e = pm.find("atol")) p.atol = nonnegative(*e, child(pp, "atol"));
+    if (auto* e = pm.find("max_iterations"))
+      p.max_iterations = integer_in(*e, child(pp, "max_iterations"), 1, imax);
+    if (auto* e = pm.find("restart")) p.restart = integer_in(*e, child(pp, "restart"), 1, 10000);
+    if (auto* e = pm.find("levels")) p.levels = integer_in(*e, child(pp, "levels"), 0, 20);
+    if (auto* e = pm.find("factor_solver"))
+      p.factor_solver = choice(*e, child(pp, "factor_solver"), kPetscFactor);
+    if (auto* e = pm.find("options")) p.options = string(*e, child(pp, "options"));
+    if (p.ksp == "preonly" && p.pc != "lu")
+      fail(pm.has("pc") ? *pm.find("pc") : *pm.find("ksp"), child(pp, pm.has("pc") ? "pc" : "ksp"),
+           "ksp preonly (no Krylov iterations) needs pc lu (a direct solve), got pc " + p.pc);
+  }
 }
 
 void Reader::output(const YAML::Node& n, const std::string& path, model::OutputDefinition& o,

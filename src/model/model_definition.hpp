@@ -191,7 +191,15 @@ struct SolverDefinition {
   double increment_tolerance = 1e-10; // on |dx| / max(1, |x|) ... see docs/model-file.md
   int max_cutbacks = 10;              // successive halvings of a failing step
   double min_step = 1e-6;             // smallest load-factor increment tried
-  std::string linear_solver = "sparse_lu";
+  std::string linear_solver = "sparse_lu";  // sparse_lu, dense_lu, umfpack, petsc
+  // solver.petsc: the settings of linear_solver petsc (solve::PetscSettings, same defaults).
+  struct Petsc {
+    std::string ksp = "gmres", pc = "ilu";
+    double rtol = 1e-10, atol = 1e-50;
+    int max_iterations = 1000, restart = 100, levels = 1;
+    std::string factor_solver, options;
+    SourceLocation where;  // of the petsc block, for messages
+  } petsc;
 };
 
 struct OutputDefinition {

@@ -184,7 +184,7 @@ void ArcLengthOptions::validate() const {
   need(load_scale >= 0 && std::isfinite(load_scale), "load_scale must be >= 0");
   need(std::isfinite(final_load_factor) && final_load_factor > 0,
        "final_load_factor must be positive");
-  make_linear_solver(linear_solver);  // throws for an unknown name
+  solve::validate(linear_solver);  // throws for an unknown name or a bad PETSc setting
 }
 
 StaticSolution solve_arc_length(const model::BeamModel& model, const ArcLengthOptions& opt,

@@ -42,7 +42,7 @@ struct ArcLengthOptions {
   // The run ends, converged, at this load factor (the last step lands on it exactly, with
   // lambda held fixed). The path may pass below it and come back (snap-back).
   double final_load_factor = 1.0;
-  std::string linear_solver = "sparse_lu";
+  LinearSolverSettings linear_solver;  // see solve/linear_solver.hpp
   // Optional end of the path before final_load_factor, asked after every converged point
   // (after on_step): true ends the run with status "stopped" (e.g. once a branch of
   // interest has been traced).

@@ -38,7 +38,7 @@ void DynamicSolverOptions::validate() const {
   for (std::size_t i = 1; i < load_curve.size(); ++i)
     need(load_curve[i].first > load_curve[i - 1].first,
          "load_curve times must increase strictly");
-  make_linear_solver(newton.linear_solver);
+  solve::validate(newton.linear_solver);
 }
 
 DynamicSolverOptions DynamicSolverOptions::from(const model::ModelDefinition& d,
@@ -47,7 +47,7 @@ DynamicSolverOptions DynamicSolverOptions::from(const model::ModelDefinition& d,
   const model::DynamicsDefinition& y = *d.dynamics;
   DynamicSolverOptions o;
   o.newton = {d.solver.max_iterations, d.solver.residual_tolerance,
-              d.solver.increment_tolerance, d.solver.linear_solver};
+              d.solver.increment_tolerance, linear_solver_settings(d.solver)};
   o.max_cutbacks = d.solver.max_cutbacks;
   o.end_time = y.end_time;
   o.time_step = y.time_step;
@@ -92,7 +92,7 @@ double load_work(const model::BeamModel& m, const model::NodalState& a,
 // has an angular acceleration, a suddenly loaded one a jump in acceleration).
 void initial_accelerations(const model::BeamModel& model, dynamics::DynamicModel& dyn,
                            model::NodalState& state, double lambda0,
-                           const std::string& linear_solver, std::ostream& log) {
+                           const LinearSolverSettings& linear_solver, std::ostream& log) {
   const DofMap map(model.constrained());
   const int nf = map.num_free(), nodal = model.num_nodal_dofs();
   std::vector<Eigen::Triplet<double>> triplets;
@@ -123,11 +123,13 @@ void initial_accelerations(const model::BeamModel& model, dynamics::DynamicModel
   Eigen::SparseMatrix<double> k(nf, nf);
   k.setFromTriplets(triplets.begin(), triplets.end());
   auto solver = make_linear_solver(linear_solver);
-  if (!solver->factorize(k)) {
-    log << "warning: singular mass matrix; starting from zero accelerations\n";
+  Eigen::VectorXd x;
+  std::string why;
+  if (!solver->factorize(k) || !solver->solve(rhs, x, &why)) {
+    log << "warning: singular mass matrix (" << (why.empty() ? solver->last_error() : why)
+        << "); starting from zero accelerations\n";
     return;
   }
-  const Eigen::VectorXd x = solver->solve(rhs);
   Eigen::VectorXd a = Eigen::VectorXd::Zero(model.num_dofs());
   for (int f = 0; f < nf; ++f) a(map.global_of_free[f]) = x(f);
   dyn.set_accelerations(state, a);

@@ -1,33 +1,82 @@
 #include "solve/linear_solver.hpp"
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <Eigen/SparseLU>
+#include <Eigen/UmfPackSupport>
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
+
+#ifdef SECTIO_HAVE_PETSC
+#include "solve/petsc_solver.hpp"
+#endif
 
 namespace sectio::solve {
 namespace {
 
+// The sparsity pattern of a compressed matrix, to tell when a symbolic analysis can be
+// reused: the same number of nonzeros is not enough (a pair search may swap entries).
+class Pattern {
+ public:
+  // True if k has the stored pattern; otherwise stores k's.
+  bool same_as(const Eigen::SparseMatrix<double>& k) {
+    const Eigen::Index n = k.outerSize(), nnz = k.nonZeros();
+    const bool same = valid_ && rows_ == k.rows() && outer_.size() == std::size_t(n + 1) &&
+                      inner_.size() == std::size_t(nnz) &&
+                      std::equal(outer_.begin(), outer_.end(), k.outerIndexPtr()) &&
+                      std::equal(inner_.begin(), inner_.end(), k.innerIndexPtr());
+    if (!same) {
+      rows_ = k.rows();
+      outer_.assign(k.outerIndexPtr(), k.outerIndexPtr() + n + 1);
+      inner_.assign(k.innerIndexPtr(), k.innerIndexPtr() + nnz);
+      valid_ = true;
+    }
+    return same;
+  }
+  void invalidate() { valid_ = false; }
+
+ private:
+  bool valid_ = false;
+  Eigen::Index rows_ = 0;
+  std::vector<int> outer_, inner_;
+};
+
 class SparseLuSolver final : public LinearSolver {
  public:
   bool factorize(const Eigen::SparseMatrix<double>& k) override {
-    if (!analyzed_ || k.rows() != rows_ || k.nonZeros() != nonzeros_) {
-      lu_.analyzePattern(k);
-      analyzed_ = true;
-      rows_ = k.rows();
-      nonzeros_ = k.nonZeros();
+    k_ = k;
+    k_.makeCompressed();
+    if (!pattern_.same_as(k_)) lu_.analyzePattern(k_);
+    lu_.factorize(k_);
+    if (lu_.info() != Eigen::Success) {
+      pattern_.invalidate();
+      return fail("sparse LU: singular matrix (" + lu_.lastErrorMessage() + ")");
     }
-    lu_.factorize(k);
-    return lu_.info() == Eigen::Success;
+    return succeed();
   }
-  Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const override {
-    return const_cast<Lu&>(lu_).solve(rhs);
+  bool solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& x, std::string* why) const override {
+    x = const_cast<Lu&>(lu_).solve(rhs);
+    return check(rhs, x, why);
   }
+  std::string description() const override { return "sparse_lu"; }
 
  private:
+  bool check(const Eigen::VectorXd& rhs, const Eigen::VectorXd& x, std::string* why) const {
+    const double e = relative_residual(k_, x, rhs);
+    if (!(e <= kMaxRelativeResidual)) {
+      fail("sparse LU: inaccurate solution (|b - K x| / |b| = " + std::to_string(e) +
+           "): the matrix is singular to working precision");
+      if (why) *why = error_;
+      return false;
+    }
+    return succeed();
+  }
   using Lu = Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>>;
+  Eigen::SparseMatrix<double> k_;
   Lu lu_;
-  bool analyzed_ = false;
-  Eigen::Index rows_ = 0, nonzeros_ = 0;
+  Pattern pattern_;
 };
 
 class DenseLuSolver final : public LinearSolver {
@@ -36,21 +85,185 @@ class DenseLuSolver final : public LinearSolver {
     lu_.compute(Eigen::MatrixXd(k));
     // Partial pivoting does not flag singularity: check the pivots against the scale.
     const Eigen::VectorXd d = lu_.matrixLU().diagonal().cwiseAbs();
-    return d.size() == 0 || d.minCoeff() > 1e-14 * d.maxCoeff();
+    if (d.size() > 0 && !(d.minCoeff() > 1e-14 * d.maxCoeff()))
+      return fail("dense LU: singular matrix (smallest pivot " + std::to_string(d.minCoeff()) +
+                  ", largest " + std::to_string(d.maxCoeff()) + ")");
+    return succeed();
   }
-  Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const override { return lu_.solve(rhs); }
+  bool solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& x, std::string*) const override {
+    x = lu_.solve(rhs);
+    return succeed();
+  }
+  std::string description() const override { return "dense_lu"; }
 
  private:
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
 };
 
+// UMFPACK keeps a reference to the matrix for its iterative refinement in solve(): the
+// matrix is copied into the solver.
+class UmfpackSolver final : public LinearSolver {
+ public:
+  bool factorize(const Eigen::SparseMatrix<double>& k) override {
+    k_ = k;
+    k_.makeCompressed();
+    if (!pattern_.same_as(k_)) {
+      lu_.analyzePattern(k_);
+      if (lu_.info() != Eigen::Success) {
+        pattern_.invalidate();
+        return fail("UMFPACK: symbolic analysis failed (status " +
+                    std::to_string(lu_.umfpackFactorizeReturncode()) + ")");
+      }
+    }
+    lu_.factorize(k_);
+    if (lu_.info() != Eigen::Success) {
+      const int status = lu_.umfpackFactorizeReturncode();
+      if (status != UMFPACK_WARNING_singular_matrix) pattern_.invalidate();
+      return fail(status == UMFPACK_WARNING_singular_matrix
+                      ? std::string("UMFPACK: singular matrix (zero pivot)")
+                      : "UMFPACK: numeric factorization failed (status " +
+                            std::to_string(status) + ")");
+    }
+    return succeed();
+  }
+  bool solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& x, std::string* why) const override {
+    x = lu_.solve(rhs);
+    const double e = relative_residual(k_, x, rhs);
+    if (lu_.info() != Eigen::Success || !(e <= kMaxRelativeResidual)) {
+      fail("UMFPACK: inaccurate solution (|b - K x| / |b| = " + std::to_string(e) +
+           "): the matrix is singular to working precision");
+      if (why) *why = error_;
+      return false;
+    }
+    return succeed();
+  }
+  std::string description() const override { return "umfpack"; }
+
+ private:
+  Eigen::SparseMatrix<double> k_;
+  Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu_;
+  Pattern pattern_;
+};
+
+const std::vector<std::string> kPetscKsp = {"preonly", "gmres", "fgmres", "bcgs", "cg"};
+const std::vector<std::string> kPetscPc = {"ilu", "asm", "gamg", "lu", "jacobi", "none"};
+const std::vector<std::string> kPetscFactor = {"",         "petsc",        "mumps",
+                                               "superlu", "superlu_dist", "umfpack"};
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& e : v) s += (s.empty() ? "" : ", ") + (e.empty() ? "\"\"" : e);
+  return s;
+}
+
+bool one_of(const std::string& s, const std::vector<std::string>& v) {
+  return std::find(v.begin(), v.end(), s) != v.end();
+}
+
 }  // namespace
 
-std::unique_ptr<LinearSolver> make_linear_solver(const std::string& name) {
-  if (name == "sparse_lu") return std::make_unique<SparseLuSolver>();
-  if (name == "dense_lu") return std::make_unique<DenseLuSolver>();
-  throw std::invalid_argument("unknown linear solver '" + name +
-                              "' (available: sparse_lu, dense_lu)");
+Eigen::VectorXd LinearSolver::solve(const Eigen::VectorXd& rhs) const {
+  Eigen::VectorXd x;
+  if (!solve(rhs, x, nullptr))
+    x.setConstant(rhs.size(), std::numeric_limits<double>::quiet_NaN());
+  return x;
+}
+
+bool LinearSolver::fail(std::string why) const {
+  error_ = std::move(why);
+  return false;
+}
+
+bool LinearSolver::succeed() const {
+  error_.clear();
+  return true;
+}
+
+double LinearSolver::relative_residual(const Eigen::SparseMatrix<double>& k,
+                                       const Eigen::VectorXd& x, const Eigen::VectorXd& b) {
+  if (!x.allFinite()) return std::numeric_limits<double>::infinity();
+  const double r = (b - k * x).norm();
+  if (r == 0) return 0;
+  return r / b.norm();
+}
+
+void PetscSettings::validate() const {
+  auto need = [](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument("petsc setting " + what);
+  };
+  need(one_of(ksp, kPetscKsp), "ksp '" + ksp + "' is not one of " + join(kPetscKsp));
+  need(one_of(pc, kPetscPc), "pc '" + pc + "' is not one of " + join(kPetscPc));
+  need(one_of(factor_solver, kPetscFactor),
+       "factor_solver '" + factor_solver + "' is not one of " + join(kPetscFactor));
+  need(std::isfinite(rtol) && rtol > 0 && rtol < 1, "rtol must be in (0, 1)");
+  need(std::isfinite(atol) && atol >= 0, "atol must be >= 0");
+  need(max_iterations >= 1, "max_iterations must be >= 1");
+  need(gmres_restart >= 1, "restart must be >= 1");
+  need(ilu_levels >= 0, "levels must be >= 0");
+  need(ksp != "preonly" || pc == "lu",
+       "ksp preonly (no Krylov iterations) needs pc lu (a direct solve)");
+}
+
+void validate(const LinearSolverSettings& s) {
+  if (s.name == "petsc") {
+    if (!have_petsc())
+      throw std::invalid_argument(
+          "linear solver 'petsc' is not available: this build has no PETSc "
+          "(configure with petsc-dev installed and -DSECTIO_WITH_PETSC=ON)");
+    s.petsc.validate();
+    return;
+  }
+  if (!one_of(s.name, linear_solver_names()))
+    throw std::invalid_argument("unknown linear solver '" + s.name +
+                                "' (available: " + join(linear_solver_names()) + ")");
+}
+
+std::unique_ptr<LinearSolver> make_linear_solver(const LinearSolverSettings& s) {
+  validate(s);
+  if (s.name == "sparse_lu") return std::make_unique<SparseLuSolver>();
+  if (s.name == "dense_lu") return std::make_unique<DenseLuSolver>();
+  if (s.name == "umfpack") return std::make_unique<UmfpackSolver>();
+#ifdef SECTIO_HAVE_PETSC
+  if (s.name == "petsc") return petsc::make_solver(s.petsc);
+#endif
+  throw std::logic_error("make_linear_solver: '" + s.name + "' validated but not built");
+}
+
+const std::vector<std::string>& linear_solver_names() {
+#ifdef SECTIO_HAVE_PETSC
+  static const std::vector<std::string> names = {"sparse_lu", "dense_lu", "umfpack", "petsc"};
+#else
+  static const std::vector<std::string> names = {"sparse_lu", "dense_lu", "umfpack"};
+#endif
+  return names;
+}
+
+bool have_petsc() {
+#ifdef SECTIO_HAVE_PETSC
+  return true;
+#else
+  return false;
+#endif
+}
+
+Eigen::MatrixXd rigid_body_modes(const std::vector<Eigen::Vector3d>& positions,
+                                 const std::vector<int>& global_of_free) {
+  const int nodal = 6 * static_cast<int>(positions.size());
+  Eigen::MatrixXd z = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(global_of_free.size()), 6);
+  for (std::size_t f = 0; f < global_of_free.size(); ++f) {
+    const int g = global_of_free[f];
+    if (g < 0 || g >= nodal) continue;
+    const int n = g / 6, c = g % 6;
+    const Eigen::Vector3d& x = positions[n];
+    if (c < 3) {
+      z(f, c) = 1;  // translation e_c
+      // rotation about axis a: u = e_a x x, component c
+      for (int a = 0; a < 3; ++a) z(f, 3 + a) = Eigen::Vector3d::Unit(a).cross(x)(c);
+    } else {
+      z(f, c) = 1;  // rotation about axis c - 3: spin theta = e_{c-3}
+    }
+  }
+  return z;
 }
 
 }  // namespace sectio::solve

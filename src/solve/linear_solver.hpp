@@ -1,24 +1,111 @@
 #pragma once
-// Linear-solver adapter: assembly produces a sparse matrix, the solver factorizes and
-// solves. Backends: "sparse_lu" (Eigen SparseLU with COLAMD ordering, the default: the
-// tangent is not symmetric away from equilibrium) and "dense_lu" (Eigen partial-pivoting
-// LU, for small models and debugging). More backends (UMFPACK, PETSc) plug in here.
+// Linear-solver adapter: assembly writes the tangent through an inserter into a sparse
+// matrix, the solver sees only that matrix. Backends (the tangent is not symmetric away from
+// equilibrium, so all of them are general LU or Krylov solvers):
+//   "sparse_lu"  Eigen SparseLU with COLAMD ordering (the default);
+//   "dense_lu"   Eigen partial-pivoting LU, for small models and debugging;
+//   "umfpack"    SuiteSparse UMFPACK through Eigen's UmfPackLU (multifrontal LU; the
+//                symbolic analysis is kept while the sparsity pattern stays the same);
+//   "petsc"      PETSc KSP + PC on PETSC_COMM_SELF (solve/petsc_solver.hpp), in builds with
+//                SECTIO_HAVE_PETSC; PETSc is initialized on first use only.
+// Every backend checks its answer: a singular matrix, a failed factorization or a Krylov
+// solve that does not converge returns false with the reason, never a wrong vector.
+#include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace sectio::solve {
+
+// Settings of the "petsc" backend; names follow PETSc's (-ksp_type, -pc_type, ...).
+struct PetscSettings {
+  std::string ksp = "gmres";  // preonly (direct), gmres, fgmres, bcgs, cg
+  std::string pc = "ilu";     // ilu, asm, gamg, lu, jacobi, none
+  double rtol = 1e-10;        // Krylov: |r| <= max(rtol |b|, atol) (true residual)
+  double atol = 1e-50;
+  int max_iterations = 1000;
+  int gmres_restart = 100;    // gmres/fgmres restart length
+  int ilu_levels = 1;         // ILU(k) fill levels (pc ilu, and the ASM blocks), RCM order
+  // Factorization package of pc lu / ilu: "" = PETSc's own, or mumps, superlu,
+  // superlu_dist, umfpack, petsc.
+  std::string factor_solver;
+  // Raw PETSc options for experts, written as on PETSc's command line without a prefix
+  // ("-ksp_monitor -pc_asm_overlap 2"); they apply to this solver only and override the
+  // settings above.
+  std::string options;
+  // Throws std::invalid_argument naming the offending setting.
+  void validate() const;
+};
+
+struct LinearSolverSettings {
+  std::string name = "sparse_lu";
+  PetscSettings petsc;  // used by name == "petsc"
+  LinearSolverSettings() = default;
+  // Implicit on purpose: a backend named alone keeps the defaults of its settings, so
+  // `options.linear_solver = "umfpack"` reads as before the settings existed.
+  LinearSolverSettings(std::string backend) : name(std::move(backend)) {}  // NOLINT
+  LinearSolverSettings(const char* backend) : name(backend) {}             // NOLINT
+};
 
 class LinearSolver {
  public:
   virtual ~LinearSolver() = default;
-  // Factorizes k; returns false if it is singular. The sparsity pattern may be reused
-  // between calls (it is the same for every Newton iteration of a model).
+  // Factorizes (or sets up the preconditioner of) k; false if that fails (singular matrix,
+  // zero pivot), with the reason in last_error(). The symbolic analysis is reused while
+  // the sparsity pattern stays the same (it does for every Newton iteration of a model).
   virtual bool factorize(const Eigen::SparseMatrix<double>& k) = 0;
-  virtual Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const = 0;
+  // Solves k x = rhs with the last factorized k. False if the solve failed (a Krylov method
+  // did not converge, or the answer leaves |rhs - k x| > 1e-6 |rhs|, as a factorization
+  // that missed a zero pivot does): `why` (if given) and last_error() then say why, e.g.
+  // the KSP reason.
+  virtual bool solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& x, std::string* why) const = 0;
+  // The solution, or on failure a vector of NaN (so that a caller that only looks at the
+  // numbers stops at a non-finite increment) with the reason in last_error().
+  Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const;
+  // Why the last factorize() or solve() failed; empty after a success.
+  const std::string& last_error() const { return error_; }
+  // Krylov iterations of the last solve (0 for direct backends).
+  int last_iterations() const { return iterations_; }
+  // The backend's name and, for PETSc, its KSP/PC, e.g. "petsc (gmres + ilu(1))".
+  virtual std::string description() const = 0;
+  // True if the backend uses a near null space (algebraic multigrid); Newton then passes
+  // the rigid-body modes of the free dofs (rigid_body_modes below) once.
+  virtual bool wants_near_null_space() const { return false; }
+  // Columns: near-null-space vectors on the rows of the matrix (need not be orthonormal).
+  virtual void set_near_null_space(const Eigen::MatrixXd& /*modes*/) {}
+
+ protected:
+  // Records a failure (returns false) or clears the error (returns true).
+  bool fail(std::string why) const;
+  bool succeed() const;
+  // |b - k x| / |b| (0 for b = 0, infinite for a non-finite x). Not the normwise backward
+  // error |r| / (|k| |x| + |b|): a factorization with a tiny pivot in place of a zero one
+  // returns a huge x whose backward error is small, and Newton needs the residual anyway.
+  static double relative_residual(const Eigen::SparseMatrix<double>& k, const Eigen::VectorXd& x,
+                                  const Eigen::VectorXd& b);
+  // Above it a direct solution is refused. Backward-stable LU leaves ~1e-16 cond-weighted;
+  // the tangents of sectio's examples leave below 1e-12 (tests/solve).
+  static constexpr double kMaxRelativeResidual = 1e-6;
+  mutable std::string error_;
+  mutable int iterations_ = 0;
 };
 
-// Throws std::invalid_argument for an unknown name.
-std::unique_ptr<LinearSolver> make_linear_solver(const std::string& name);
+// Accepted names and PETSc settings, without creating a solver (so without initializing
+// PETSc). Throws std::invalid_argument naming the offending setting; "petsc" in a build
+// without PETSc is refused with that said.
+void validate(const LinearSolverSettings& settings);
+// Throws std::invalid_argument as validate() does.
+std::unique_ptr<LinearSolver> make_linear_solver(const LinearSolverSettings& settings);
+// Backend names this build offers, and whether it has PETSc.
+const std::vector<std::string>& linear_solver_names();
+bool have_petsc();
+
+// The six rigid-body modes (three translations, three rotations about the origin) of
+// 6-dof beam nodes at `positions`, on the free dofs: row f is global dof
+// global_of_free[f]; node n owns dofs 6n..6n+5 (ux, uy, uz, rx, ry, rz: spatial spin),
+// dofs >= 6 * positions.size() (coupling multipliers) get zero rows.
+Eigen::MatrixXd rigid_body_modes(const std::vector<Eigen::Vector3d>& positions,
+                                 const std::vector<int>& global_of_free);
 
 }  // namespace sectio::solve

@@ -17,7 +17,11 @@ std::string format(const char* fmt, double a) {
 
 Newton::Newton(const model::BeamModel& m, const NewtonOptions& o, std::ostream& log)
     : model_(m), opt_(o), log_(log), map_(m.constrained()),
-      linear_(make_linear_solver(o.linear_solver)) {}
+      linear_(make_linear_solver(o.linear_solver)) {
+  // Algebraic multigrid (PETSc GAMG) coarsens with the rigid-body modes of the free dofs.
+  if (linear_->wants_near_null_space())
+    linear_->set_near_null_space(rigid_body_modes(m.reference_state().x, map_.global_of_free));
+}
 
 
 NewtonReport Newton::run(model::NodalState& state, double lambda,

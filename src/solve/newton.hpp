@@ -53,7 +53,7 @@ struct NewtonOptions {
   int max_iterations = 25;
   double residual_tolerance = 1e-8;
   double increment_tolerance = 1e-10;
-  std::string linear_solver = "sparse_lu";
+  LinearSolverSettings linear_solver;  // backend and its settings (solve/linear_solver.hpp)
 };
 
 // Forces added to the internal ones (inertia, drag, stochastic loads) in the state: adds

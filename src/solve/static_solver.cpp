@@ -28,7 +28,7 @@ void StaticSolverOptions::validate() const {
   need(max_cutbacks >= 0, "max_cutbacks must be >= 0");
   need(min_step > 0 && min_step <= 1, "min_step must be in (0, 1]");
   need(stop_after_steps >= 0, "stop_after_steps must be >= 0");
-  make_linear_solver(linear_solver);  // throws for an unknown name
+  solve::validate(linear_solver);  // throws for an unknown name or a bad PETSc setting
 }
 
 StaticSolverOptions StaticSolverOptions::from(const model::SolverDefinition& d) {
@@ -39,8 +39,23 @@ StaticSolverOptions StaticSolverOptions::from(const model::SolverDefinition& d) 
   o.increment_tolerance = d.increment_tolerance;
   o.max_cutbacks = d.max_cutbacks;
   o.min_step = d.min_step;
-  o.linear_solver = d.linear_solver;
+  o.linear_solver = linear_solver_settings(d);
   return o;
+}
+
+LinearSolverSettings linear_solver_settings(const model::SolverDefinition& d) {
+  LinearSolverSettings s(d.linear_solver);
+  const model::SolverDefinition::Petsc& p = d.petsc;
+  s.petsc.ksp = p.ksp;
+  s.petsc.pc = p.pc;
+  s.petsc.rtol = p.rtol;
+  s.petsc.atol = p.atol;
+  s.petsc.max_iterations = p.max_iterations;
+  s.petsc.gmres_restart = p.restart;
+  s.petsc.ilu_levels = p.levels;
+  s.petsc.factor_solver = p.factor_solver;
+  s.petsc.options = p.options;
+  return s;
 }
 
 

@@ -9,6 +9,7 @@
 #include "model/beam_model.hpp"
 #include "model/model_definition.hpp"
 #include "model/run_result.hpp"
+#include "solve/linear_solver.hpp"
 
 namespace sectio::solve {
 
@@ -19,7 +20,7 @@ struct StaticSolverOptions {
   double increment_tolerance = 1e-10;
   int max_cutbacks = 10;
   double min_step = 1e-6;
-  std::string linear_solver = "sparse_lu";  // see solve/linear_solver.hpp
+  LinearSolverSettings linear_solver;  // see solve/linear_solver.hpp
   // Simulated interruption (sectio run --stop-after-steps N): stop with status
   // "interrupted" once converged step N is reached. 0 = never.
   int stop_after_steps = 0;
@@ -27,6 +28,9 @@ struct StaticSolverOptions {
   void validate() const;
   static StaticSolverOptions from(const model::SolverDefinition& d);
 };
+
+// The linear solver of a model file's solver block (linear_solver and solver.petsc).
+LinearSolverSettings linear_solver_settings(const model::SolverDefinition& d);
 
 // Called after every converged load step with the step record and the converged state.
 using StepObserver =

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "io/model_reader.hpp"
+#include "solve/linear_solver.hpp"  // have_petsc
 
 using sectio::io::InputError;
 using sectio::io::read_model_file;
@@ -283,7 +284,7 @@ std::vector<Bad> battery() {
   const std::string geo_head =
       "beams:\n  - name: b\n    section: {shape: circle, radius: 1}\n"
       "    material: {youngs_modulus: 1, poisson_ratio: 0}\n";  // geometry at line 5
-  return {
+  std::vector<Bad> cases = {
       {"empty_file", "", 1, "", "empty model file"},
       {"only_comments", "# nothing\n\n", 1, "", "empty model file"},
       {"binary_garbage", std::string("beams:\n  - \x01\x02\xff\x00zz", 14), 2, "",
@@ -403,6 +404,11 @@ std::vector<Bad> battery() {
        "solver.load_steps", "expected an integer >= 1, got -3"},
       {"unknown_linear_solver", model_with("", "solver: {linear_solver: sparse_lu2}\n"), 9,
        "solver.linear_solver", "did you mean 'sparse_lu'?"},
+      {"unknown_linear_solver_umfpak", model_with("", "solver: {linear_solver: umfpak}\n"), 9,
+       "solver.linear_solver", "did you mean 'umfpack'?"},
+      {"petsc_block_without_petsc_solver",
+       model_with("", "solver:\n  linear_solver: umfpack\n  petsc: {pc: ilu}\n"), 11,
+       "solver.petsc", "used by 'linear_solver: petsc' only (linear_solver is umfpack)"},
       {"min_step_above_one", model_with("", "solver: {min_step: 2}\n"), 9, "solver.min_step",
        "expected a number in (0, 1]"},
       {"output_vtu_not_bool", model_with("", "output: {vtu: maybe}\n"), 9, "output.vtu",
@@ -413,6 +419,47 @@ std::vector<Bad> battery() {
       {"nodal_load_empty", model_with("", "loads:\n  - {type: nodal, beam: cantilever, at: end}\n"),
        10, "loads[0]", "needs 'force' or 'moment'"},
   };
+  // solver.petsc: its keys are read in a build with PETSc; without, 'petsc' is refused.
+  std::vector<Bad> petsc = {
+      {"petsc_unknown_key", model_with("", "solver:\n  linear_solver: petsc\n  petsc: {prec: ilu}\n"),
+       11, "solver.petsc.prec", "unknown key 'prec'"},
+      {"petsc_unknown_pc", model_with("", "solver:\n  linear_solver: petsc\n  petsc: {pc: ilu0}\n"),
+       11, "solver.petsc.pc", "did you mean 'ilu'?"},
+      {"petsc_unknown_ksp",
+       model_with("", "solver:\n  linear_solver: petsc\n  petsc:\n    ksp: gmress\n"), 12,
+       "solver.petsc.ksp", "did you mean 'gmres'?"},
+      {"petsc_rtol_one", model_with("", "solver:\n  linear_solver: petsc\n  petsc: {rtol: 1}\n"),
+       11, "solver.petsc.rtol", "expected a number in (0, 1), got 1"},
+      {"petsc_negative_atol",
+       model_with("", "solver:\n  linear_solver: petsc\n  petsc: {atol: -1e-9}\n"), 11,
+       "solver.petsc.atol", "expected a number >= 0, got -1e-9"},
+      {"petsc_zero_iterations",
+       model_with("", "solver:\n  linear_solver: petsc\n  petsc: {max_iterations: 0}\n"), 11,
+       "solver.petsc.max_iterations", "expected an integer >= 1, got 0"},
+      {"petsc_restart_fraction",
+       model_with("", "solver:\n  linear_solver: petsc\n  petsc: {restart: 30.5}\n"), 11,
+       "solver.petsc.restart", "expected an integer, got 30.5"},
+      {"petsc_levels_too_many",
+       model_with("", "solver:\n  linear_solver: petsc\n  petsc: {levels: 21}\n"), 11,
+       "solver.petsc.levels", "expected an integer in 0..20, got 21"},
+      {"petsc_unknown_factor_solver",
+       model_with("", "solver:\n  linear_solver: petsc\n  petsc: {pc: lu, factor_solver: mump}\n"),
+       11, "solver.petsc.factor_solver", "did you mean 'mumps'?"},
+      {"petsc_options_not_string",
+       model_with("", "solver:\n  linear_solver: petsc\n  petsc: {options: [-ksp_monitor]}\n"), 11,
+       "solver.petsc.options", "expected a string, got a list of 1 items"},
+      {"petsc_preonly_without_lu",
+       model_with("", "solver:\n  linear_solver: petsc\n  petsc:\n    ksp: preonly\n    pc: ilu\n"),
+       13, "solver.petsc.pc", "ksp preonly (no Krylov iterations) needs pc lu"},
+      {"petsc_not_a_mapping", model_with("", "solver:\n  linear_solver: petsc\n  petsc: gamg\n"),
+       11, "solver.petsc", "expected a mapping, got gamg"},
+  };
+  if (!sectio::solve::have_petsc())
+    petsc = {{"petsc_not_in_this_build",
+              model_with("", "solver:\n  linear_solver: petsc\n  petsc: {pc: ilu}\n"), 10,
+              "solver.linear_solver", "this build has no PETSc"}};
+  cases.insert(cases.end(), petsc.begin(), petsc.end());
+  return cases;
 }
 
 }  // namespace
