@@ -2,6 +2,7 @@
 //   sectio run MODEL [--out DIR] [--quiet]      static solve of a model file
 //   sectio section FILE [--hessian] [--table OUT] one section-section interaction
 //   sectio plot DIR [--out D] [--node B:I] [--render FIELD]  PNG plots of a result folder
+//   sectio generate network [options] [--out FILE]  random fibre network model file
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "app/generate_command.hpp"
 #include "app/run_command.hpp"
 #include "app/section_command.hpp"
 
@@ -105,12 +107,16 @@ int main(int argc, char** argv) {
                        "also render the deformed beams as tubes coloured by this field "
                        "(bending_moment, displacement, ...)");
 
+  sectio::app::GenerateOptions generate;
+  CLI::App* gen_net_cmd = sectio::app::add_generate_command(app, generate);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   if (*run_cmd) return sectio::app::run_model(run, std::cout, std::cerr);
+  if (*gen_net_cmd) return sectio::app::run_generate_network(generate, std::cout, std::cerr);
   if (*plot_cmd) {
     std::vector<std::string> a{plot_dir};
     if (!plot_out.empty()) a.insert(a.end(), {"--out", plot_out});
