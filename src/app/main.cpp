@@ -17,6 +17,7 @@
 #include "app/generate_command.hpp"
 #include "app/run_command.hpp"
 #include "app/section_command.hpp"
+#include "solve/distributed.hpp"
 
 namespace {
 
@@ -71,6 +72,14 @@ int run_plot_command(const std::vector<std::string>& script_args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Under mpirun with several ranks: MPI and PETSc first (solve/distributed.hpp).
+  if (const std::string e = sectio::solve::mpi::start(&argc, &argv); !e.empty()) {
+    std::cerr << "error: " << e << "\n";
+    return 2;
+  }
+  struct Finish {
+    ~Finish() { sectio::solve::mpi::finish(); }
+  } finish_at_exit;
   CLI::App app{"sectio: geometrically exact beams with section-section interaction potentials"};
   app.require_subcommand(1);
 

@@ -15,6 +15,7 @@
 #include "app/progress.hpp"
 #include "io/model_reader.hpp"
 #include "io/result_writer.hpp"
+#include "solve/distributed.hpp"
 #include "solve/dynamic_solver.hpp"
 #include "solve/static_solver.hpp"
 
@@ -206,6 +207,14 @@ RunOutcome run_model_definition(const model::ModelDefinition& def, const std::st
     // Before anything is allocated: a model that cannot fit fails now, with an estimate.
     if (const std::string m = memory_problem(def); !m.empty()) throw std::runtime_error(m);
     fe = std::make_unique<model::BeamModel>(def);
+    if (const solve::mpi::World& w = solve::mpi::world(); w.size > 1) {
+      // mpirun -np P: static load stepping only (solve/distributed.hpp).
+      if (def.dynamics)
+        throw std::runtime_error("dynamics cannot run distributed yet: run it without mpirun");
+      if (control.restart)
+        throw std::runtime_error("--restart cannot run distributed yet: run it without mpirun");
+      fe->set_partition(w.rank, w.size);
+    }
     solver_options = solve::StaticSolverOptions::from(def.solver);
     solver_options.stop_after_steps = control.stop_after_steps;
     solver_options.validate();
@@ -362,12 +371,21 @@ int run_model(const RunOptions& options, std::ostream& out, std::ostream& err) {
   }
   NullBuffer null_buffer;
   std::ostream null_stream(&null_buffer);
+  // A distributed run: every rank solves the same steps; rank 0 alone logs and writes.
+  const solve::mpi::World& world = solve::mpi::world();
+  if (world.rank != 0) {
+    RunControl quiet_control = control;
+    return run_model_definition(def, "", null_stream, nullptr, quiet_control).status;
+  }
   std::ostream& log = options.quiet ? null_stream : out;
   out << "sectio run: " << (def.title.empty() ? options.model_file : def.title) << "\n";
   {
     const model::BeamModel info(def);
     out << "  " << info.beams().size() << " beam(s), " << info.elements().size()
         << " elements, " << info.num_nodes() << " nodes, " << info.num_dofs() << " dofs\n";
+    if (world.size > 1)
+      out << "  distributed: " << world.size << " MPI ranks, each assembles a block of beams; "
+          << "PETSc solves\n";
   }
   // Progress: a bar on a terminal, plain lines otherwise; --quiet keeps only the progress.
   const RunOutcome o = run_model_definition(def, dir, log, &out, control);

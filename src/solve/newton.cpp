@@ -1,5 +1,7 @@
 #include "solve/newton.hpp"
 
+#include "solve/distributed.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -17,10 +19,33 @@ std::string format(const char* fmt, double a) {
 
 Newton::Newton(const model::BeamModel& m, const NewtonOptions& o, std::ostream& log)
     : model_(m), opt_(o), log_(log), map_(m.constrained()),
-      linear_(make_linear_solver(o.linear_solver)) {
-  // Algebraic multigrid (PETSc GAMG) coarsens with the rigid-body modes of the free dofs.
-  if (linear_->wants_near_null_space())
-    linear_->set_near_null_space(rigid_body_modes(m.reference_state().x, map_.global_of_free));
+      distributed_(mpi::world().size > 1) {
+  if (!distributed_) {
+    linear_ = make_linear_solver(o.linear_solver);
+    // Algebraic multigrid (PETSc GAMG) coarsens with the rigid-body modes of the free dofs.
+    if (linear_->wants_near_null_space())
+      linear_->set_near_null_space(rigid_body_modes(m.reference_state().x, map_.global_of_free));
+    return;
+  }
+  // Distributed: this rank's rows of the free system are the free dofs of its nodes (the
+  // coupling multipliers, numbered last, go to the last rank).
+  LinearSolverSettings s = o.linear_solver;
+  if (s.name != "petsc") {
+    // The serial backends cannot take a distributed matrix: PETSc's parallel direct LU.
+    s.name = "petsc";
+    s.petsc.ksp = "preonly";
+    s.petsc.pc = "lu";
+    s.petsc.factor_solver = "mumps";
+  }
+  const auto [first_node, end_node] = m.owned_nodes();
+  const bool last = mpi::world().rank == mpi::world().size - 1;
+  int first = 0, end = 0;
+  for (int g = 0; g < m.num_dofs(); ++g) {
+    if (map_.free_of_global[g] < 0) continue;
+    if (g < 6 * first_node) ++first;
+    if (g < 6 * end_node || (last && g >= m.num_nodal_dofs())) ++end;
+  }
+  linear_ = mpi::make_distributed_solver(s, first, end);
 }
 
 
@@ -52,6 +77,7 @@ NewtonReport Newton::run(model::NodalState& state, double lambda,
   for (int it = 0;; ++it) {
     triplets.clear();
     kfc_dxc.setZero();
+    std::string failure;
     try {
       rep.energy = model_.assemble_internal(state, f_int, &insert);
       if (extra) {
@@ -60,8 +86,20 @@ NewtonReport Newton::run(model::NodalState& state, double lambda,
       }
     } catch (const std::domain_error& e) {
       // Non-finite element output: the assembly names the beam and element.
-      rep.reason = std::string(e.what()) + " at iteration " + std::to_string(it);
+      failure = std::string(e.what()) + " at iteration " + std::to_string(it);
+    }
+    if (distributed_ ? mpi::any(!failure.empty()) : !failure.empty()) {
+      rep.reason = failure.empty() ? "non-finite assembly on another rank at iteration " +
+                                         std::to_string(it) + " (its log names the element)"
+                                   : failure;
       return rep;
+    }
+    if (distributed_) {
+      // Each rank assembled its own block: the sums are the whole system, identical on
+      // every rank (the tangent is summed by PETSc in the linear solver).
+      mpi::sum(f_int);
+      rep.energy = mpi::sum(rep.energy);
+      if (impose) mpi::sum(kfc_dxc);
     }
     if (extra) {
       rep.residual = f_int + f_extra - load;

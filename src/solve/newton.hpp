@@ -80,6 +80,7 @@ class Newton {
   NewtonOptions opt_;
   std::ostream& log_;
   DofMap map_;
+  bool distributed_ = false;  // a run of several MPI ranks (solve/distributed.hpp)
   std::unique_ptr<LinearSolver> linear_;
 };
 

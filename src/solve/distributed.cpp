@@ -1,0 +1,250 @@
+#include "solve/distributed.hpp"
+
+#include <cstdlib>
+#include <limits>
+#include <stdexcept>
+
+#ifdef SECTIO_HAVE_PETSC
+#include <petscksp.h>
+#include <petscmat.h>
+
+#include "solve/petsc_solver.hpp"
+#endif
+
+namespace sectio::solve::mpi {
+namespace {
+
+World g_world;
+bool g_started = false;
+
+// Ranks mpirun asked for, from the launcher's environment (1 when not under mpirun).
+int launcher_size() {
+  for (const char* key : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"}) {
+    if (const char* v = std::getenv(key)) {
+      const int n = std::atoi(v);
+      if (n > 0) return n;
+    }
+  }
+  return 1;
+}
+
+}  // namespace
+
+const World& world() { return g_world; }
+
+#ifndef SECTIO_HAVE_PETSC
+
+std::string start(int*, char***) {
+  if (launcher_size() > 1)
+    return "this sectio was built without PETSc/MPI (SECTIO_WITH_PETSC=OFF): it cannot run "
+           "distributed; run it without mpirun";
+  return "";
+}
+void finish() {}
+void sum(Eigen::VectorXd&) {}
+double sum(double x) { return x; }
+bool any(bool x) { return x; }
+std::unique_ptr<LinearSolver> make_distributed_solver(const LinearSolverSettings&, int, int) {
+  throw std::logic_error("distributed solver without PETSc");
+}
+
+#else
+
+std::string start(int* argc, char*** argv) {
+  (void)argc;
+  (void)argv;  // PETSc reads no command line: sectio's own options go to CLI11
+  if (launcher_size() <= 1) return "";
+  // As for the serial backend: PETSc must not take over SIGSEGV/SIGFPE.
+  PetscOptionsSetValue(nullptr, "-no_signal_handler", nullptr);
+  if (PetscInitialize(nullptr, nullptr, nullptr, nullptr) != 0)
+    return "cannot initialize PETSc/MPI";
+  g_started = true;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &g_world.rank);
+  MPI_Comm_size(PETSC_COMM_WORLD, &g_world.size);
+  return "";
+}
+
+void finish() {
+  if (!g_started) return;
+  g_started = false;
+  PetscFinalize();
+}
+
+void sum(Eigen::VectorXd& v) {
+  if (g_world.size == 1) return;
+  // Reduce + broadcast instead of Allreduce: the reduction order is then that of one
+  // rank, and every rank holds the same bits.
+  const int n = static_cast<int>(v.size());
+  if (g_world.rank == 0) {
+    MPI_Reduce(MPI_IN_PLACE, v.data(), n, MPI_DOUBLE, MPI_SUM, 0, PETSC_COMM_WORLD);
+  } else {
+    MPI_Reduce(v.data(), nullptr, n, MPI_DOUBLE, MPI_SUM, 0, PETSC_COMM_WORLD);
+  }
+  MPI_Bcast(v.data(), n, MPI_DOUBLE, 0, PETSC_COMM_WORLD);
+}
+
+double sum(double x) {
+  Eigen::VectorXd v(1);
+  v(0) = x;
+  sum(v);
+  return v(0);
+}
+
+bool any(bool x) {
+  if (g_world.size == 1) return x;
+  int in = x ? 1 : 0, out = 0;
+  MPI_Allreduce(&in, &out, 1, MPI_INT, MPI_MAX, PETSC_COMM_WORLD);
+  return out != 0;
+}
+
+namespace {
+
+// PETSc calls return an error code; any failure makes the whole operation fail on every
+// rank (the calls are collective), with PETSc's message in `error_`.
+#define SECTIO_PETSC_TRY(call)                                \
+  do {                                                        \
+    if (PetscErrorCode ierr_ = (call); ierr_ != 0) {          \
+      error_ = std::string("PETSc error in ") + #call;        \
+      return false;                                           \
+    }                                                         \
+  } while (0)
+
+class DistributedSolver final : public LinearSolver {
+ public:
+  DistributedSolver(const LinearSolverSettings& s, int first_row, int end_row)
+      : settings_(s), first_(first_row), end_(end_row) {}
+  ~DistributedSolver() override {
+    if (scatter_) VecScatterDestroy(&scatter_);
+    if (all_) VecDestroy(&all_);
+    if (x_) VecDestroy(&x_);
+    if (b_) VecDestroy(&b_);
+    if (ksp_) KSPDestroy(&ksp_);
+    if (a_) MatDestroy(&a_);
+  }
+
+  bool factorize(const Eigen::SparseMatrix<double>& k) override {
+    bool ok = false;
+    error_.clear();
+    try {
+      ok = assemble(k);
+    } catch (const std::exception& e) {  // configure_ksp: PETSc's message
+      error_ = e.what();
+    }
+    if (any(!ok)) return fail(error_.empty() ? "PETSc setup failed on another rank" : error_);
+    return succeed();
+  }
+
+  bool solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& x, std::string* why) const override {
+    auto* self = const_cast<DistributedSolver*>(this);
+    error_.clear();
+    const bool ok = self->solve_into(rhs, x);
+    if (any(!ok)) {
+      fail(error_.empty() ? "PETSc solve failed on another rank" : error_);
+      if (why) *why = error_;
+      return false;
+    }
+    return succeed();
+  }
+
+  std::string description() const override {
+    return "petsc distributed on " + std::to_string(world().size) + " ranks (" + settings_.petsc.ksp +
+           " + " + settings_.petsc.pc + ")";
+  }
+
+ private:
+  bool assemble(const Eigen::SparseMatrix<double>& k) {
+    const PetscInt n = k.rows(), m = end_ - first_;
+    // Rows of this rank's contributions, in PETSc's row-major insertion order.
+    const Eigen::SparseMatrix<double, Eigen::RowMajor> rows(k);
+    // The pattern may change between iterations (the pair search finds new element
+    // pairs): a MATPREALLOCATOR pass counts the nonzeros of every owned row, including
+    // the parts other ranks send, so that the real matrix is allocated exactly.
+    Mat pre = nullptr;
+    SECTIO_PETSC_TRY(MatCreate(PETSC_COMM_WORLD, &pre));
+    SECTIO_PETSC_TRY(MatSetType(pre, MATPREALLOCATOR));
+    SECTIO_PETSC_TRY(MatSetSizes(pre, m, m, n, n));
+    SECTIO_PETSC_TRY(MatSetUp(pre));
+    SECTIO_PETSC_TRY(insert(pre, rows));
+    SECTIO_PETSC_TRY(MatAssemblyBegin(pre, MAT_FINAL_ASSEMBLY));
+    SECTIO_PETSC_TRY(MatAssemblyEnd(pre, MAT_FINAL_ASSEMBLY));
+    if (a_) MatDestroy(&a_);
+    SECTIO_PETSC_TRY(MatCreate(PETSC_COMM_WORLD, &a_));
+    SECTIO_PETSC_TRY(MatSetType(a_, MATAIJ));
+    SECTIO_PETSC_TRY(MatSetSizes(a_, m, m, n, n));
+    SECTIO_PETSC_TRY(MatPreallocatorPreallocate(pre, PETSC_TRUE, a_));
+    MatDestroy(&pre);
+    SECTIO_PETSC_TRY(insert(a_, rows));
+    SECTIO_PETSC_TRY(MatAssemblyBegin(a_, MAT_FINAL_ASSEMBLY));
+    SECTIO_PETSC_TRY(MatAssemblyEnd(a_, MAT_FINAL_ASSEMBLY));
+    if (!ksp_) {
+      SECTIO_PETSC_TRY(KSPCreate(PETSC_COMM_WORLD, &ksp_));
+      SECTIO_PETSC_TRY(KSPSetOperators(ksp_, a_, a_));
+      petsc::configure_ksp(ksp_, settings_.petsc, "sectio_mpi_");
+    } else {
+      SECTIO_PETSC_TRY(KSPSetOperators(ksp_, a_, a_));
+    }
+    SECTIO_PETSC_TRY(KSPSetUp(ksp_));
+    return true;
+  }
+
+  static PetscErrorCode insert(Mat a, const Eigen::SparseMatrix<double, Eigen::RowMajor>& rows) {
+    for (Eigen::Index r = 0; r < rows.outerSize(); ++r) {
+      const Eigen::Index begin = rows.outerIndexPtr()[r], end = rows.outerIndexPtr()[r + 1];
+      if (begin == end) continue;
+      const PetscInt row = static_cast<PetscInt>(r);
+      PetscErrorCode ierr =
+          MatSetValues(a, 1, &row, static_cast<PetscInt>(end - begin),
+                       rows.innerIndexPtr() + begin, rows.valuePtr() + begin, ADD_VALUES);
+      if (ierr) return ierr;
+    }
+    return 0;
+  }
+
+  bool solve_into(const Eigen::VectorXd& rhs, Eigen::VectorXd& out) {
+    if (!b_) {
+      SECTIO_PETSC_TRY(MatCreateVecs(a_, &x_, &b_));
+      SECTIO_PETSC_TRY(VecScatterCreateToAll(x_, &scatter_, &all_));
+    }
+    PetscScalar* b = nullptr;
+    SECTIO_PETSC_TRY(VecGetArray(b_, &b));
+    for (int i = first_; i < end_; ++i) b[i - first_] = rhs(i);
+    SECTIO_PETSC_TRY(VecRestoreArray(b_, &b));
+    SECTIO_PETSC_TRY(KSPSolve(ksp_, b_, x_));
+    KSPConvergedReason reason;
+    SECTIO_PETSC_TRY(KSPGetConvergedReason(ksp_, &reason));
+    PetscInt its = 0;
+    KSPGetIterationNumber(ksp_, &its);
+    iterations_ = static_cast<int>(its);
+    if (reason < 0) {
+      error_ = "PETSc KSP did not converge: " + petsc::reason_text(reason);
+      return false;
+    }
+    SECTIO_PETSC_TRY(VecScatterBegin(scatter_, x_, all_, INSERT_VALUES, SCATTER_FORWARD));
+    SECTIO_PETSC_TRY(VecScatterEnd(scatter_, x_, all_, INSERT_VALUES, SCATTER_FORWARD));
+    const PetscScalar* x = nullptr;
+    SECTIO_PETSC_TRY(VecGetArrayRead(all_, &x));
+    out = Eigen::Map<const Eigen::VectorXd>(x, rhs.size());
+    SECTIO_PETSC_TRY(VecRestoreArrayRead(all_, &x));
+    return true;
+  }
+
+  LinearSolverSettings settings_;
+  int first_, end_;
+  Mat a_ = nullptr;
+  KSP ksp_ = nullptr;
+  Vec x_ = nullptr, b_ = nullptr, all_ = nullptr;
+  VecScatter scatter_ = nullptr;
+};
+
+#undef SECTIO_PETSC_TRY
+
+}  // namespace
+
+std::unique_ptr<LinearSolver> make_distributed_solver(const LinearSolverSettings& settings,
+                                                      int first_row, int end_row) {
+  return std::make_unique<DistributedSolver>(settings, first_row, end_row);
+}
+
+#endif
+
+}  // namespace sectio::solve::mpi

@@ -1,0 +1,130 @@
+// Issue 5: `mpirun -np 2 sectio run` gives the serial result. Each case runs the example
+// once serially (its own linear solver) and once on two ranks (partitioned assembly,
+// PETSc's distributed solve), then compares every node's final position and rotation,
+// the reactions and the Newton iteration counts. The cases cover what crosses the rank
+// boundary: an SSIP between beams of different ranks (crossed fibres), a Lagrange coupling
+// whose multiplier rows live on the last rank (elbow), and a cross-linked network with vdW
+// (31 fibres, penalty couplings and element pairs across the cut).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Shell command of `sectio run` (serial, or under mpirun with `ranks` processes). Root
+// (CI) needs Open MPI's explicit consent; oversubscription lets 2 ranks share fewer cores.
+std::string run_command(const std::string& model, const std::string& out, int ranks) {
+  std::string cmd;
+  if (ranks > 1) {
+    cmd = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1 "
+          "mpirun --oversubscribe -np " +
+          std::to_string(ranks) + " ";
+  } else {
+    cmd = "OMP_NUM_THREADS=1 ";
+  }
+  cmd += std::string(SECTIO_BINARY) + " run " + model + " --out " + out + " --quiet > " + out +
+         ".log 2>&1";
+  return cmd;
+}
+
+nlohmann::json run(const std::string& model, const std::string& out, int ranks) {
+  fs::remove_all(out);
+  const int rc = std::system(run_command(model, out, ranks).c_str());
+  std::ifstream log(out + ".log");
+  std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(rc, 0) << run_command(model, out, ranks) << "\n" << text;
+  std::ifstream in(out + "/result.json");
+  EXPECT_TRUE(in.good()) << out << "/result.json missing\n" << text;
+  nlohmann::json j;
+  if (in.good()) in >> j;
+  return j;
+}
+
+class DistributedRun : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(DistributedRun, TwoRanksReproduceTheSerialRun) {
+#ifndef SECTIO_HAVE_PETSC
+  GTEST_SKIP() << "built without PETSc/MPI";
+#endif
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "no mpirun";
+  const std::string model = std::string(SECTIO_SOURCE_DIR) + "/examples/" + GetParam();
+  const std::string base = (fs::temp_directory_path() / ("sectio-mpi-" + std::to_string(getpid()) +
+                                                         "-" + fs::path(model).stem().string()))
+                               .string();
+  const nlohmann::json serial = run(model, base + "-serial", 1);
+  const nlohmann::json dist = run(model, base + "-mpi2", 2);
+  ASSERT_FALSE(serial.is_null());
+  ASSERT_FALSE(dist.is_null());
+  EXPECT_EQ(serial["status"], "converged");
+  EXPECT_EQ(dist["status"], "converged");
+  ASSERT_EQ(serial["steps"].size(), dist["steps"].size());
+  for (std::size_t s = 0; s < serial["steps"].size(); ++s)
+    EXPECT_EQ(serial["steps"][s]["iterations"], dist["steps"][s]["iterations"]) << "step " << s;
+  // Positions relative to the model size, rotations (quaternion components) absolute.
+  double size = 0, dx = 0, dq = 0;
+  const auto& bs = serial["final_state"];
+  const auto& bd = dist["final_state"];
+  ASSERT_EQ(bs.size(), bd.size());
+  for (std::size_t b = 0; b < bs.size(); ++b) {
+    const auto& ns = bs[b]["nodes"];
+    const auto& nd = bd[b]["nodes"];
+    ASSERT_EQ(ns.size(), nd.size());
+    for (std::size_t n = 0; n < ns.size(); ++n) {
+      for (int c = 0; c < 3; ++c) {
+        size = std::max(size, std::abs(ns[n]["reference_position"][c].get<double>()));
+        dx = std::max(dx, std::abs(ns[n]["position"][c].get<double>() -
+                                   nd[n]["position"][c].get<double>()));
+      }
+      // q and -q are the same rotation: compare the closer sign.
+      double plus = 0, minus = 0;
+      for (int c = 0; c < 4; ++c) {
+        const double a = ns[n]["quaternion"][c].get<double>(), d = nd[n]["quaternion"][c].get<double>();
+        plus = std::max(plus, std::abs(a - d));
+        minus = std::max(minus, std::abs(a + d));
+      }
+      dq = std::max(dq, std::min(plus, minus));
+    }
+  }
+  std::cout << GetParam() << ": max |x_serial - x_mpi| = " << dx << " (model size " << size
+            << "), quaternions " << dq << "\n";
+  EXPECT_LT(dx, 1e-8 * size);
+  EXPECT_LT(dq, 1e-8);
+  // Reactions, relative to the largest.
+  const auto& rs = serial["reactions"];
+  const auto& rd = dist["reactions"];
+  ASSERT_EQ(rs.size(), rd.size());
+  double rmax = 0, dr = 0;
+  for (std::size_t r = 0; r < rs.size(); ++r)
+    for (const char* key : {"force", "moment"})
+      for (int c = 0; c < 3; ++c) {
+        rmax = std::max(rmax, std::abs(rs[r][key][c].get<double>()));
+        dr = std::max(dr, std::abs(rs[r][key][c].get<double>() - rd[r][key][c].get<double>()));
+      }
+  std::cout << "  reactions: max difference " << dr << " of " << rmax << "\n";
+  EXPECT_LE(dr, 1e-7 * rmax);
+  fs::remove_all(base + "-serial");
+  fs::remove_all(base + "-mpi2");
+  fs::remove(base + "-serial.log");
+  fs::remove(base + "-mpi2.log");
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, DistributedRun,
+                         ::testing::Values("crossed_fibers_debye/circle.yaml",
+                                           "elbow/elbow_lagrange.yaml",
+                                           "crosslinked_network/network.yaml"),
+                         [](const auto& info) {
+                           std::string n = fs::path(info.param).stem().string();
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });
+
+}  // namespace
