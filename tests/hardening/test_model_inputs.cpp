@@ -17,6 +17,7 @@
 
 #include "app/run_command.hpp"
 #include "io/model_reader.hpp"
+#include "solve/linear_solver.hpp"  // have_petsc
 
 using namespace sectio;
 
@@ -569,10 +570,33 @@ void expect_battery_fails(const std::string& good, const std::vector<Case>& case
   std::filesystem::remove_all(dir);
 }
 
+// solver.linear_solver and solver.petsc (issue 5), appended after the couplings (line 39).
+std::vector<Case> linear_solver_cases() {
+  std::vector<Case> c = {
+      {"petsc block with another linear solver",
+       insert_at(39, "solver: {linear_solver: umfpack, petsc: {pc: ilu}}"), 39, "solver.petsc",
+       "used by 'linear_solver: petsc' only"},
+  };
+  if (solve::have_petsc()) {
+    c.push_back({"petsc pc misspelled",
+                 insert_at(39, "solver: {linear_solver: petsc, petsc: {pc: gamgg}}"), 39,
+                 "solver.petsc.pc", "did you mean 'gamg'?"});
+    c.push_back({"petsc levels negative",
+                 insert_at(39, "solver: {linear_solver: petsc, petsc: {levels: -1}}"), 39,
+                 "solver.petsc.levels", "expected an integer in 0..20, got -1"});
+  } else {
+    c.push_back({"petsc in a build without PETSc",
+                 insert_at(39, "solver: {linear_solver: petsc}"), 39, "solver.linear_solver",
+                 "this build has no PETSc"});
+  }
+  return c;
+}
+
 }  // namespace
 
 TEST(ModelInputBattery, EveryMalformedInteractionOrCouplingFailsCleanlyWithFileLineKeyAndMessage) {
-  const std::vector<Case> cases = battery();
+  std::vector<Case> cases = battery();
+  for (const Case& c : linear_solver_cases()) cases.push_back(c);
   ASSERT_GE(cases.size(), 25u);
   expect_battery_fails(kGood, cases, "sectio_hardening_model_inputs",
                        [](const model::ModelDefinition& m) {
