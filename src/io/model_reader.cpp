@@ -1011,13 +1011,6 @@ model::InteractionDefinition Reader::interaction(
       return &*std::find_if(beams.begin(), beams.end(), [&](const auto& b) { return b.name == s; });
     };
     std::vector<std::pair<const model::BeamDefinition*, const model::BeamDefinition*>> pairs;
-    if (d.pairs == P::All) {
-      for (std::size_t a = 0; a < beams.size(); ++a)
-        for (std::size_t b = a + 1; b < beams.size(); ++b) pairs.emplace_back(&beams[a], &beams[b]);
-    } else {
-      pairs.emplace_back(beam_named(d.beam_a),
-                         beam_named(d.pairs == P::Within ? d.beam_a : d.beam_b));
-    }
     std::set<std::string> tried;  // each combination of shapes once
     auto shape_key = [](const section::Shape& s) {
       std::ostringstream k;
@@ -1026,6 +1019,31 @@ model::InteractionDefinition Reader::interaction(
         << ' ' << s.width << ' ' << s.height << ' ' << s.points.size();
       return k.str();
     };
+    if (d.pairs == P::All) {
+      // Only the combinations of distinct shapes matter: the first two beams of each shape
+      // stand for it (all pairs of beams would be O(N^2): 5e7 for a 10,000-fibre network).
+      std::vector<std::pair<std::size_t, std::size_t>> reps;  // first, second beam (or npos)
+      std::map<std::string, std::size_t> rep_of;
+      const std::size_t none = std::string::npos;
+      for (std::size_t b = 0; b < beams.size(); ++b) {
+        const auto sh = shape_of(beams[b].section);
+        const auto [it, fresh] = rep_of.emplace(sh ? shape_key(*sh) : std::string("-"), reps.size());
+        if (fresh) reps.emplace_back(b, none);
+        else if (reps[it->second].second == none) reps[it->second].second = b;
+      }
+      std::vector<std::pair<std::size_t, std::size_t>> idx;
+      for (std::size_t i = 0; i < reps.size(); ++i) {
+        if (reps[i].second != none) idx.emplace_back(reps[i].first, reps[i].second);
+        for (std::size_t j = i + 1; j < reps.size(); ++j)
+          idx.emplace_back(std::min(reps[i].first, reps[j].first),
+                           std::max(reps[i].first, reps[j].first));
+      }
+      std::sort(idx.begin(), idx.end());
+      for (const auto& [a, b] : idx) pairs.emplace_back(&beams[a], &beams[b]);
+    } else {
+      pairs.emplace_back(beam_named(d.beam_a),
+                         beam_named(d.pairs == P::Within ? d.beam_a : d.beam_b));
+    }
     for (const auto& [p, q] : pairs) {
       if (!molecular && !tried.empty()) break;  // the sections do not matter
       section::CrossSection s1, s2;             // a non-molecular law does not look at them
