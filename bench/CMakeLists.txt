@@ -5,3 +5,8 @@ foreach(src ${SECTIO_BENCH_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE sectio_core benchmark::benchmark benchmark::benchmark_main)
 endforeach()
+
+# Issue 5: a plain driver (one network per process, for its peak RSS), not Google Benchmark;
+# scripts/bench-network-scale.sh runs it.
+add_executable(network_scale ${CMAKE_CURRENT_SOURCE_DIR}/network_scale.cpp)
+target_link_libraries(network_scale PRIVATE sectio_core)
