@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <numbers>
@@ -377,8 +378,9 @@ GripRecord solve_and_record(const model::ModelDefinition& d, int dof, std::strin
 
 // Tension and shear of a 36-fibre network without vdW: converges in every step, the grips
 // pull in the direction they move, and the work of the grips (trapezoidal rule over 20
-// steps) equals the stored energy (the only energy: no loads, no vdW) to the rule's error
-// (2.5e-4 observed).
+// steps) equals the stored energy (the only energy: no loads, no vdW) to the rule's error:
+// 0.4 % after the first step (the response is not yet linear there: bending slack), 2.5e-4 at
+// the end.
 // Then with the default vdW law, tension: converges.
 TEST(NetworkGenerator, SmallNetworkSolvesInTensionAndShear) {
   for (int test = 0; test < 2; ++test) {
@@ -401,8 +403,9 @@ TEST(NetworkGenerator, SmallNetworkSolvesInTensionAndShear) {
     for (std::size_t k = 1; k < g.u.size(); ++k) {
       work += 0.5 * (g.force[k] + g.force[k - 1]) * (g.u[k] - g.u[k - 1]);
       EXPECT_GT(g.force[k], 0.0) << "step " << k;
-      EXPECT_NEAR(g.energy[k], work, 3e-3 * work + 1e-14) << "step " << k;
+      EXPECT_NEAR(g.energy[k], work, 1e-2 * work) << "step " << k;
     }
+    EXPECT_NEAR(g.energy.back(), work, 1e-3 * work);
     std::cout << "    grip force " << g.force.back() << " at u = " << g.u.back()
               << ", work " << work << ", energy " << g.energy.back() << "\n";
   }
@@ -477,6 +480,22 @@ TEST(NetworkGenerator, BadParametersAreRefusedWithTheOptionName) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("no connected path"), std::string::npos) << e.what();
   }
+}
+
+// examples/network_scale/network_100.yaml is the output of the README's first command.
+TEST(NetworkGenerator, ExampleFileIsTheCommandOutput) {
+  NetworkParameters p;
+  p.fibres = 100;
+  p.box = Vec3(1.4142, 1.4142, 0.1);
+  p.elements = 12;
+  p.seed = 1;
+  p.strain = 0.02;
+  p.load_steps = 4;
+  std::ifstream f(SECTIO_SOURCE_DIR "/examples/network_scale/network_100.yaml");
+  ASSERT_TRUE(f.good());
+  std::stringstream text;
+  text << f.rdbuf();
+  EXPECT_EQ(model::network_yaml(p), text.str());
 }
 
 // The benchmark networks of examples/network_scale at 10,000 fibres: generation time is
