@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 #ifdef SECTIO_HAVE_PETSC
 #include <petscksp.h>
@@ -146,6 +147,13 @@ class DistributedSolver final : public LinearSolver {
     return succeed();
   }
 
+  bool wants_near_null_space() const override { return settings_.petsc.pc == "gamg"; }
+  // `modes` over all free dofs (the same on every rank): orthonormalized as a whole, then
+  // this rank keeps its rows.
+  void set_near_null_space(const Eigen::MatrixXd& modes) override {
+    modes_ = petsc::orthonormal_columns(modes).middleRows(first_, end_ - first_);
+  }
+
   std::string description() const override {
     return "petsc distributed on " + std::to_string(world().size) + " ranks (" + settings_.petsc.ksp +
            " + " + settings_.petsc.pc + ")";
@@ -176,6 +184,7 @@ class DistributedSolver final : public LinearSolver {
     SECTIO_PETSC_TRY(insert(a_, rows));
     SECTIO_PETSC_TRY(MatAssemblyBegin(a_, MAT_FINAL_ASSEMBLY));
     SECTIO_PETSC_TRY(MatAssemblyEnd(a_, MAT_FINAL_ASSEMBLY));
+    if (modes_.cols() > 0) SECTIO_PETSC_TRY(attach_near_null_space());
     if (!ksp_) {
       SECTIO_PETSC_TRY(KSPCreate(PETSC_COMM_WORLD, &ksp_));
       SECTIO_PETSC_TRY(KSPSetOperators(ksp_, a_, a_));
@@ -185,6 +194,26 @@ class DistributedSolver final : public LinearSolver {
     }
     SECTIO_PETSC_TRY(KSPSetUp(ksp_));
     return true;
+  }
+
+  // GAMG coarsens with the rigid-body modes (set_near_null_space), as in the serial backend.
+  PetscErrorCode attach_near_null_space() {
+    std::vector<Vec> vecs(modes_.cols(), nullptr);
+    for (Eigen::Index j = 0; j < modes_.cols(); ++j) {
+      PetscErrorCode ierr = MatCreateVecs(a_, &vecs[j], nullptr);
+      if (ierr) return ierr;
+      PetscScalar* v = nullptr;
+      if ((ierr = VecGetArray(vecs[j], &v))) return ierr;
+      for (Eigen::Index i = 0; i < modes_.rows(); ++i) v[i] = modes_(i, j);
+      if ((ierr = VecRestoreArray(vecs[j], &v))) return ierr;
+    }
+    MatNullSpace nsp = nullptr;
+    PetscErrorCode ierr = MatNullSpaceCreate(PETSC_COMM_WORLD, PETSC_FALSE,
+                                             static_cast<PetscInt>(vecs.size()), vecs.data(), &nsp);
+    if (!ierr) ierr = MatSetNearNullSpace(a_, nsp);
+    MatNullSpaceDestroy(&nsp);
+    for (Vec& v : vecs) VecDestroy(&v);
+    return ierr;
   }
 
   static PetscErrorCode insert(Mat a, const Eigen::SparseMatrix<double, Eigen::RowMajor>& rows) {
@@ -230,6 +259,7 @@ class DistributedSolver final : public LinearSolver {
 
   LinearSolverSettings settings_;
   int first_, end_;
+  Eigen::MatrixXd modes_;  // near-null space, this rank's rows
   Mat a_ = nullptr;
   KSP ksp_ = nullptr;
   Vec x_ = nullptr, b_ = nullptr, all_ = nullptr;

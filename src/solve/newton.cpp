@@ -37,6 +37,11 @@ Newton::Newton(const model::BeamModel& m, const NewtonOptions& o, std::ostream& 
     s.petsc.pc = "lu";
     s.petsc.factor_solver = "mumps";
   }
+  // PETSc's own ILU and LU are serial: ILU(k) becomes ILU(k) blocks with overlap (ASM, the
+  // same levels), LU becomes MUMPS unless a parallel package is named.
+  if (s.petsc.pc == "ilu") s.petsc.pc = "asm";
+  if (s.petsc.pc == "lu" && s.petsc.factor_solver != "superlu_dist")
+    s.petsc.factor_solver = "mumps";
   const auto [first_node, end_node] = m.owned_nodes();
   const bool last = mpi::world().rank == mpi::world().size - 1;
   int first = 0, end = 0;
@@ -46,6 +51,8 @@ Newton::Newton(const model::BeamModel& m, const NewtonOptions& o, std::ostream& 
     if (g < 6 * end_node || (last && g >= m.num_nodal_dofs())) ++end;
   }
   linear_ = mpi::make_distributed_solver(s, first, end);
+  if (linear_->wants_near_null_space())
+    linear_->set_near_null_space(rigid_body_modes(m.reference_state().x, map_.global_of_free));
 }
 
 

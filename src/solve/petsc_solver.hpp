@@ -29,6 +29,10 @@ void ensure_initialized();
 // inserted, and KSPSetFromOptions. Throws std::runtime_error with PETSc's message.
 void configure_ksp(KSP ksp, const PetscSettings& settings, const std::string& prefix = "");
 
+// Orthonormal basis of the columns of `modes` (Householder QR), without the columns that
+// are (numerically) dependent or zero: the near-null space GAMG coarsens with.
+Eigen::MatrixXd orthonormal_columns(const Eigen::MatrixXd& modes);
+
 // Readable KSP convergence reason, e.g. "KSP_DIVERGED_ITS: iteration limit reached".
 std::string reason_text(KSPConvergedReason reason);
 

@@ -48,17 +48,63 @@ nlohmann::json run(const std::string& model, const std::string& out, int ranks) 
   return j;
 }
 
-class DistributedRun : public ::testing::TestWithParam<const char*> {};
+// A copy of `model` with its one-line `solver:` block extended by `keys` (a flow mapping's
+// inner text), e.g. to run the same example with a PETSc Krylov solver.
+std::string with_solver(const std::string& model, const std::string& out, const std::string& keys) {
+  std::ifstream in(model);
+  std::ofstream o(out);
+  std::string line;
+  bool done = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("solver: {", 0) == 0 && line.back() == '}') {
+      line.pop_back();
+      line += ", " + keys + "}";
+      done = true;
+    }
+    o << line << "\n";
+  }
+  EXPECT_TRUE(done) << model << " has no one-line solver block";
+  return out;
+}
+
+class DistributedRun : public ::testing::TestWithParam<const char*> {
+ protected:
+  std::string variant_;  // extra solver keys, empty = the example as it is
+  void compare();
+};
+
+// The cross-linked network with GMRES + ASM/ILU(1) blocks on both sides (serial: ILU(1) in
+// RCM order; two ranks: ASM, as a distributed run turns ILU into): the Krylov tolerance is
+// tight enough that Newton takes the same iterations.
+class DistributedKrylovRun : public DistributedRun {
+ protected:
+  DistributedKrylovRun() {
+    variant_ = "linear_solver: petsc, petsc: {ksp: gmres, pc: ilu, levels: 1, rtol: 1.0e-12}";
+  }
+};
+
+TEST_P(DistributedKrylovRun, TwoRanksReproduceTheSerialRun) {
+#ifndef SECTIO_HAVE_PETSC
+  GTEST_SKIP() << "built without PETSc/MPI";
+#endif
+  compare();
+}
 
 TEST_P(DistributedRun, TwoRanksReproduceTheSerialRun) {
 #ifndef SECTIO_HAVE_PETSC
   GTEST_SKIP() << "built without PETSc/MPI";
 #endif
+  compare();
+}
+
+void DistributedRun::compare() {
   if (std::system("command -v mpirun > /dev/null 2>&1") != 0) GTEST_SKIP() << "no mpirun";
-  const std::string model = std::string(SECTIO_SOURCE_DIR) + "/examples/" + GetParam();
-  const std::string base = (fs::temp_directory_path() / ("sectio-mpi-" + std::to_string(getpid()) +
-                                                         "-" + fs::path(model).stem().string()))
-                               .string();
+  std::string model = std::string(SECTIO_SOURCE_DIR) + "/examples/" + GetParam();
+  const std::string stem = fs::path(model).stem().string() + (variant_.empty() ? "" : "-petsc");
+  const std::string base =
+      (fs::temp_directory_path() / ("sectio-mpi-" + std::to_string(getpid()) + "-" + stem))
+          .string();
+  if (!variant_.empty()) model = with_solver(model, base + ".yaml", variant_);
   const nlohmann::json serial = run(model, base + "-serial", 1);
   const nlohmann::json dist = run(model, base + "-mpi2", 2);
   ASSERT_FALSE(serial.is_null());
@@ -114,12 +160,22 @@ TEST_P(DistributedRun, TwoRanksReproduceTheSerialRun) {
   fs::remove_all(base + "-mpi2");
   fs::remove(base + "-serial.log");
   fs::remove(base + "-mpi2.log");
+  if (!variant_.empty()) fs::remove(base + ".yaml");
 }
 
 INSTANTIATE_TEST_SUITE_P(Examples, DistributedRun,
                          ::testing::Values("crossed_fibers_debye/circle.yaml",
                                            "elbow/elbow_lagrange.yaml",
                                            "crosslinked_network/network.yaml"),
+                         [](const auto& info) {
+                           std::string n = fs::path(info.param).stem().string();
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });
+
+INSTANTIATE_TEST_SUITE_P(Examples, DistributedKrylovRun,
+                         ::testing::Values("crosslinked_network/network.yaml"),
                          [](const auto& info) {
                            std::string n = fs::path(info.param).stem().string();
                            for (char& c : n)
