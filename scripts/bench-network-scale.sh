@@ -31,7 +31,9 @@ for n in ${SIZES:-100 1000 10000}; do
     if [ -n "${MODEL_DIR:-}" ]; then
       src=(--model "$MODEL_DIR/network_$n.yaml")
     else
-      src=(--fibres "$n")
+      # the boxes of examples/network_scale/README.md (side sqrt(N / 50), 4 decimals)
+      side=$(/usr/bin/python3 -c "print('%.4f' % ($n / 50) ** 0.5)")
+      src=(--fibres "$n" --box "$side,$side,0.1")
     fi
     echo "N = $n, $t thread(s), solvers $solvers ..." >&2
     line=$(OMP_NUM_THREADS=$t "$exe" "${src[@]}" --label "N=$n" --repeats "$repeats" \

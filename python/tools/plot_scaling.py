@@ -23,13 +23,16 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 # (label, function of a run -> seconds or None)
+# Key prefix: "t_" wall time, "cpu_" CPU time of the process (--metric).
+P = {"k": "t_"}
 SERIES = [
-    ("pair search (boxes + grid)", lambda r: _sum(r.get("t_boxes"), r.get("t_pair_search"))),
-    ("assembly, residual", lambda r: r.get("t_residual")),
+    ("pair search (boxes + grid)",
+     lambda r: _sum(r.get(P["k"] + "boxes"), r.get(P["k"] + "pair_search"))),
+    ("assembly, residual", lambda r: r.get(P["k"] + "residual")),
     ("assembly, residual + tangent + sparse matrix",
-     lambda r: _sum(r.get("t_tangent"), r.get("t_to_sparse"))),
+     lambda r: _sum(r.get(P["k"] + "tangent"), r.get(P["k"] + "to_sparse"))),
     ("linear solve (factorize + solve)", lambda r: _solver(r)),
-    ("one Newton iteration", lambda r: r.get("t_newton_iteration")),
+    ("one Newton iteration", lambda r: r.get(P["k"] + "newton_iteration")),
 ]
 
 
@@ -42,8 +45,9 @@ def _solver(r, name=None):
     for n, v in s.items():
         if name and n != name:
             continue
-        if "t_factorize" in v and "t_solve" in v:
-            return v["t_factorize"] + v["t_solve"]
+        f, q = P["k"] + "factorize", P["k"] + "solve"
+        if f in v and q in v:
+            return v[f] + v[q]
     return None
 
 
@@ -61,7 +65,10 @@ def main():
     ap.add_argument("out")
     ap.add_argument("--x", default="dofs", choices=["dofs", "elements", "fibres"])
     ap.add_argument("--threads", type=int, default=1, help="thread count drawn solid")
+    ap.add_argument("--metric", default="cpu", choices=["cpu", "wall"],
+                    help="plot and fit CPU time (default: the machine is shared) or wall time")
     a = ap.parse_args()
+    P["k"] = "cpu_" if a.metric == "cpu" else "t_"
     try:
         with open(a.results) as f:
             runs = json.load(f)
@@ -90,12 +97,12 @@ def main():
             table.append((label, t, s, pts))
     # Reference slope 1 through the first residual point.
     r1 = sorted((r for r in runs if int(r["threads"]) == a.threads), key=lambda r: r[a.x])
-    if r1 and r1[0].get("t_residual"):
-        x0, y0 = r1[0][a.x], r1[0]["t_residual"]
+    if r1 and r1[0].get(P["k"] + "residual"):
+        x0, y0 = r1[0][a.x], r1[0][P["k"] + "residual"]
         xs = np.array([x0, r1[-1][a.x]])
         ax.loglog(xs, y0 * xs / x0, ":", color="gray", label="slope 1")
     ax.set_xlabel(a.x)
-    ax.set_ylabel("wall time per call [s]")
+    ax.set_ylabel(("CPU" if a.metric == "cpu" else "wall") + " time per call [s]")
     ax.set_title("Cost per Newton iteration (medians)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7, loc="upper left")
@@ -122,7 +129,8 @@ def main():
         print(f"| {label} | {t} | {sl} | " +
               " | ".join(f"{d[x]:.3g} s" if x in d else "-" for x in xs) + " |")
     if 1 in threads and 2 in threads:
-        print("\nspeed-up 1 -> 2 threads (t1 / t2):")
+        P["k"] = "t_"  # speed-up: wall time
+        print("\nspeed-up 1 -> 2 threads (wall t1 / t2):")
         one = {r[a.x]: r for r in runs if int(r["threads"]) == 1}
         two = {r[a.x]: r for r in runs if int(r["threads"]) == 2}
         for label, get in SERIES:
