@@ -29,6 +29,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -101,6 +102,16 @@ std::string load_average() {
   std::ostringstream s;
   s << a;
   return s.str();
+}
+
+// FNV-1a over the bits of doubles: equal hashes of 1- and 2-thread runs = same result bits.
+std::string bits_hash(const double* v, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ull;
+  const auto* b = reinterpret_cast<const unsigned char*>(v);
+  for (std::size_t i = 0; i < n * sizeof(double); ++i) h = (h ^ b[i]) * 1099511628211ull;
+  char out[17];
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+  return out;
 }
 
 std::vector<std::string> split(const std::string& s) {
@@ -208,12 +219,14 @@ model::ModelDefinition make_definition(const Options& o, Json& j) {
   model::NetworkParameters p;
   p.fibres = o.fibres;
   p.seed = o.seed;
-  // The benchmark networks of docs/generate.md: fixed fibre density, 36 fibres per unit
-  // area of a 0.1 thick box (the cross-linked example's), side sqrt(N / 36), 8 elements per
-  // full-length fibre; --box and --elements override.
-  const double side = std::sqrt(o.fibres / 36.0);
+  // The benchmark networks of examples/network_scale/README.md: 50 fibres per unit area of
+  // a 0.1 thick slab (side sqrt(N / 50), rounded there to 4 decimals: pass --box to match
+  // the files), 12 elements per fibre, 2 % stretch in 4 load steps.
+  const double side = std::sqrt(o.fibres / 50.0);
   p.box = o.box.value_or(Eigen::Vector3d(side, side, 0.1));
-  p.elements = o.elements > 0 ? o.elements : 8;
+  p.elements = o.elements > 0 ? o.elements : 12;
+  p.strain = 0.02;
+  p.load_steps = 4;
   model::NetworkSummary summary;
   model::ModelDefinition d = model::generate_network(p, &summary);
   j.num("seed", double(o.seed)).num("fibres_placed", summary.placed);
@@ -339,6 +352,9 @@ int run(const Options& o) {
           k.setFromTriplets(sink.triplets.begin(), sink.triplets.end());
         }));
   j.num("triplets", double(sink.triplets.size())).num("nnz", double(k.nonZeros()));
+  j.str("hash_residual", bits_hash(f.data(), std::size_t(f.size())));
+  k.makeCompressed();
+  j.str("hash_tangent", bits_hash(k.valuePtr(), std::size_t(k.nonZeros())));
   j.num("rss_assembled_mib", peak_rss_mib());
   // Right-hand side: the free residual at the first load step's load (as in Newton).
   const Eigen::VectorXd load = m.external_load() / std::max(1, def.solver.load_steps);
@@ -386,6 +402,7 @@ int run(const Options& o) {
         Eigen::VectorXd x;
         sj.timed("t_solve", median_time(r, [&] { x = ls->solve(rhs); }));
         sj.num("relative_residual", (k * x - rhs).norm() / rhs.norm());
+        sj.str("hash_solution", bits_hash(x.data(), std::size_t(x.size())));
       } else {
         sj.str("error", "factorization failed");
       }
@@ -417,6 +434,18 @@ int run(const Options& o) {
     };
     const double t0 = newton_time(0), c0 = g_last_cpu;
     const double t1 = newton_time(1), c1 = g_last_cpu;
+    {
+      solve::NewtonOptions no;
+      no.max_iterations = 1;
+      no.linear_solver = o.solvers.front();
+      solve::Newton newton(m, no, log);
+      model::NodalState s = s0;
+      newton.run(s, lambda, prescribed);
+      std::vector<double> xs;
+      for (std::size_t n = 0; n < s.x.size(); ++n)
+        for (int c = 0; c < 3; ++c) xs.push_back(s.x[n](c));
+      j.str("hash_newton_state", bits_hash(xs.data(), xs.size()));
+    }
     j.str("newton_solver", o.solvers.front());
     j.num("t_newton_assemble_only", t0).num("t_newton_iteration", t1 - t0);
     j.num("cpu_newton_iteration", c1 - c0);
