@@ -6,9 +6,13 @@
 // to the same definition; small networks solve in tension and shear with the work of the
 // grips equal to the stored energy; bad parameters are refused with the option's name.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -496,6 +500,48 @@ TEST(NetworkGenerator, ExampleFileIsTheCommandOutput) {
   std::stringstream text;
   text << f.rdbuf();
   EXPECT_EQ(model::network_yaml(p), text.str());
+}
+
+// The command line: --out writes exactly network_yaml() of the same parameters (no temporary
+// file left), a bad option exits with 2 and names it, and nothing is written then.
+TEST(NetworkGenerator, CommandWritesTheFileAndRefusesBadOptions) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("sectio_gen_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string out = (dir / "net.yaml").string();
+  const std::string cmd = std::string(SECTIO_BINARY) +
+                          " generate network --fibres 50 --seed 9 --orientation planar "
+                          "--test shear --strain 0.05 --elements 4 --out " + out;
+  ASSERT_EQ(std::system((cmd + " > " + (dir / "log").string()).c_str()), 0);
+  NetworkParameters p = small_network(9);
+  p.fibres = 50;
+  p.test = NetworkParameters::Test::Shear;
+  p.strain = 0.05;
+  p.elements = 4;
+  std::ifstream f(out);
+  std::stringstream text;
+  text << f.rdbuf();
+  EXPECT_EQ(text.str(), model::network_yaml(p));
+  std::ifstream log(dir / "log");
+  std::stringstream l;
+  l << log.rdbuf();
+  EXPECT_NE(l.str().find("fibres kept"), std::string::npos) << l.str();
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) files += e.is_regular_file();
+  EXPECT_EQ(files, 2) << "net.yaml and log only";
+
+  const std::string bad_out = (dir / "bad.yaml").string();
+  const std::string bad = std::string(SECTIO_BINARY) + " generate network --radius -1 --out " +
+                          bad_out + " 2> " + (dir / "err").string();
+  const int status = std::system(bad.c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  std::ifstream err(dir / "err");
+  std::stringstream e;
+  e << err.rdbuf();
+  EXPECT_NE(e.str().find("--radius: expected a positive number, got -1"), std::string::npos)
+      << e.str();
+  EXPECT_FALSE(fs::exists(bad_out));
+  fs::remove_all(dir);
 }
 
 // The benchmark networks of examples/network_scale at 10,000 fibres: generation time is
