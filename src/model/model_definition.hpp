@@ -194,7 +194,7 @@ struct SolverDefinition {
   std::string linear_solver = "sparse_lu";  // sparse_lu, dense_lu, umfpack, petsc
   // solver.petsc: the settings of linear_solver petsc (solve::PetscSettings, same defaults).
   struct Petsc {
-    std::string ksp = "gmres", pc = "ilu";
+    std::string ksp, pc = "lu";  // ksp "": preonly for pc lu, else gmres
     double rtol = 1e-10, atol = 1e-50;
     int max_iterations = 1000, restart = 100, levels = 1;
     std::string factor_solver, options;

@@ -145,7 +145,7 @@ class UmfpackSolver final : public LinearSolver {
   Pattern pattern_;
 };
 
-const std::vector<std::string> kPetscKsp = {"preonly", "gmres", "fgmres", "bcgs", "cg"};
+const std::vector<std::string> kPetscKsp = {"", "preonly", "gmres", "fgmres", "bcgs", "cg"};
 const std::vector<std::string> kPetscPc = {"ilu", "asm", "gamg", "lu", "jacobi", "none"};
 const std::vector<std::string> kPetscFactor = {"",         "petsc",        "mumps",
                                                "superlu", "superlu_dist", "umfpack"};
@@ -200,7 +200,7 @@ void PetscSettings::validate() const {
   need(max_iterations >= 1, "max_iterations must be >= 1");
   need(gmres_restart >= 1, "restart must be >= 1");
   need(ilu_levels >= 0, "levels must be >= 0");
-  need(ksp != "preonly" || pc == "lu",
+  need(ksp_type() != "preonly" || pc == "lu",
        "ksp preonly (no Krylov iterations) needs pc lu (a direct solve)");
 }
 

@@ -19,16 +19,20 @@
 namespace sectio::solve {
 
 // Settings of the "petsc" backend; names follow PETSc's (-ksp_type, -pc_type, ...).
+// The default is a direct solve by MUMPS: on beam-network tangents (slender beams, penalty
+// links, away from equilibrium: ill-conditioned and indefinite) ILU/ASM + GMRES converge
+// on small networks only and GAMG not at all, while MUMPS is also the fastest direct solver
+// at 1e5 dofs (BENCHMARKS.md, "Linear solvers (issue 5)").
 struct PetscSettings {
-  std::string ksp = "gmres";  // preonly (direct), gmres, fgmres, bcgs, cg
-  std::string pc = "ilu";     // ilu, asm, gamg, lu, jacobi, none
+  std::string ksp;          // preonly, gmres, fgmres, bcgs, cg; "" = preonly for pc lu, else gmres
+  std::string pc = "lu";    // lu, ilu, asm, gamg, jacobi, none
   double rtol = 1e-10;        // Krylov: |r| <= max(rtol |b|, atol) (true residual)
   double atol = 1e-50;
   int max_iterations = 1000;
   int gmres_restart = 100;    // gmres/fgmres restart length
   int ilu_levels = 1;         // ILU(k) fill levels (pc ilu, and the ASM blocks), RCM order
-  // Factorization package of pc lu / ilu: "" = PETSc's own, or mumps, superlu,
-  // superlu_dist, umfpack, petsc.
+  // Factorization package of pc lu / ilu: mumps, superlu, superlu_dist, umfpack, petsc
+  // (PETSc's own LU, which does not pivot); "" = mumps for lu where PETSc has it, else petsc.
   std::string factor_solver;
   // Raw PETSc options for experts, written as on PETSc's command line without a prefix
   // ("-ksp_monitor -pc_asm_overlap 2"); they apply to this solver only and override the
@@ -36,6 +40,8 @@ struct PetscSettings {
   std::string options;
   // Throws std::invalid_argument naming the offending setting.
   void validate() const;
+  // The Krylov method used: ksp, or its default for pc.
+  std::string ksp_type() const { return !ksp.empty() ? ksp : pc == "lu" ? "preonly" : "gmres"; }
 };
 
 struct LinearSolverSettings {

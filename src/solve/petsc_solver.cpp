@@ -85,6 +85,16 @@ std::string prefixed(const std::string& options, const std::string& prefix) {
   return out;
 }
 
+// The factorization package used: factor_solver, or MUMPS for LU where PETSc has it
+// (PETSc's own LU does not pivot).
+std::string factor_of(const PetscSettings& s) {
+  std::string f = s.factor_solver;
+#ifdef PETSC_HAVE_MUMPS
+  if (f.empty() && s.pc == "lu") f = "mumps";
+#endif
+  return f;
+}
+
 class PetscSolver final : public LinearSolver {
  public:
   explicit PetscSolver(const PetscSettings& s) : s_(s) { s_.validate(); }
@@ -170,24 +180,14 @@ class PetscSolver final : public LinearSolver {
   std::string description() const override {
     std::string pc = s_.pc;
     if (pc == "ilu" && s_.ilu_levels > 0) pc += "(" + std::to_string(s_.ilu_levels) + ")";
-    if ((pc == "lu" || s_.pc == "ilu") && !s_.factor_solver.empty())
-      pc += " [" + s_.factor_solver + "]";
-    return "petsc (" + s_.ksp + " + " + pc + ")";
+    const std::string factor = factor_of(s_);
+    if ((s_.pc == "lu" || s_.pc == "ilu") && !factor.empty()) pc += " [" + factor + "]";
+    return "petsc (" + s_.ksp_type() + " + " + pc + ")";
   }
 
   bool wants_near_null_space() const override { return s_.pc == "gamg"; }
   void set_near_null_space(const Eigen::MatrixXd& modes) override {
-    // PETSc wants orthonormal vectors; zero columns (modes without free dofs) are dropped.
-    Eigen::HouseholderQR<Eigen::MatrixXd> qr(modes);
-    const Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(modes.rows(), modes.cols());
-    modes_.resize(modes.rows(), 0);
-    const Eigen::VectorXd r = qr.matrixQR().diagonal().cwiseAbs();
-    const double scale = r.size() ? r.maxCoeff() : 0;
-    for (int j = 0; j < r.size(); ++j)
-      if (r(j) > 1e-12 * scale) {
-        modes_.conservativeResize(Eigen::NoChange, modes_.cols() + 1);
-        modes_.col(modes_.cols() - 1) = q.col(j);
-      }
+    modes_ = orthonormal_columns(modes);
     nullspace_dirty_ = true;
   }
 
@@ -286,16 +286,17 @@ void configure_ksp(KSP ksp, const PetscSettings& s, const std::string& prefix_in
       prefix_in.empty() ? "sectio" + std::to_string(++counter) + "_" : prefix_in;
   PC pc;
   check(KSPGetPC(ksp, &pc), "KSPGetPC");
-  check(KSPSetType(ksp, s.ksp.c_str()), "KSPSetType");
+  const std::string type = s.ksp_type();
+  check(KSPSetType(ksp, type.c_str()), "KSPSetType");
   check(PCSetType(pc, s.pc.c_str()), "PCSetType");
   check(KSPSetTolerances(ksp, s.rtol, s.atol, PETSC_DEFAULT, s.max_iterations),
         "KSPSetTolerances");
-  if (s.ksp == "gmres" || s.ksp == "fgmres") {
+  if (type == "gmres" || type == "fgmres") {
     check(KSPGMRESSetRestart(ksp, s.gmres_restart), "KSPGMRESSetRestart");
   }
   // The true residual is what Newton needs; gmres and bcgs support right preconditioning
   // (fgmres only it, cg only left: it is SPD-only anyway).
-  if (s.ksp == "gmres" || s.ksp == "bcgs" || s.ksp == "fgmres")
+  if (type == "gmres" || type == "bcgs" || type == "fgmres")
     check(KSPSetPCSide(ksp, PC_RIGHT), "KSPSetPCSide");
   // ILU in reverse Cuthill-McKee order: a network's dofs are numbered fibre by fibre, so
   // in natural order ILU drops the fill that couples crossing fibres, and GMRES stalls
@@ -304,8 +305,9 @@ void configure_ksp(KSP ksp, const PetscSettings& s, const std::string& prefix_in
     check(PCFactorSetLevels(pc, s.ilu_levels), "PCFactorSetLevels");
     check(PCFactorSetMatOrderingType(pc, MATORDERINGRCM), "PCFactorSetMatOrderingType");
   }
-  if ((s.pc == "lu" || s.pc == "ilu") && !s.factor_solver.empty())
-    check(PCFactorSetMatSolverType(pc, s.factor_solver.c_str()), "PCFactorSetMatSolverType");
+  const std::string factor = factor_of(s);
+  if ((s.pc == "lu" || s.pc == "ilu") && !factor.empty())
+    check(PCFactorSetMatSolverType(pc, factor.c_str()), "PCFactorSetMatSolverType");
   check(KSPSetOptionsPrefix(ksp, prefix.c_str()), "KSPSetOptionsPrefix");
   // Sub-solvers of ASM blocks read their options at PCSetUp under "<prefix>sub_".
   std::string options;
@@ -317,6 +319,22 @@ void configure_ksp(KSP ksp, const PetscSettings& s, const std::string& prefix_in
     check(PetscOptionsInsertString(nullptr, prefixed(options, prefix).c_str()),
           "PetscOptionsInsertString (solver.petsc.options)");
   check(KSPSetFromOptions(ksp), "KSPSetFromOptions");
+}
+
+Eigen::MatrixXd orthonormal_columns(const Eigen::MatrixXd& modes) {
+  // PETSc wants orthonormal vectors; zero columns (modes without free dofs) are dropped.
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(modes);
+  const Eigen::MatrixXd q =
+      qr.householderQ() * Eigen::MatrixXd::Identity(modes.rows(), modes.cols());
+  Eigen::MatrixXd out(modes.rows(), 0);
+  const Eigen::VectorXd r = qr.matrixQR().diagonal().cwiseAbs();
+  const double scale = r.size() ? r.maxCoeff() : 0;
+  for (int j = 0; j < r.size(); ++j)
+    if (r(j) > 1e-12 * scale) {
+      out.conservativeResize(Eigen::NoChange, out.cols() + 1);
+      out.col(out.cols() - 1) = q.col(j);
+    }
+  return out;
 }
 
 std::string reason_text(KSPConvergedReason r) {

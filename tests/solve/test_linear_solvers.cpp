@@ -53,16 +53,16 @@ LinearSolverSettings petsc(const std::string& ksp, const std::string& pc, int le
 struct Backend {
   LinearSolverSettings settings;
   bool iterative = false;
-  // GAMG (with the rigid-body near null space) converges on small beams and random
-  // matrices but not on the network tangent in 1000 iterations (BENCHMARKS.md).
+  // ILU(0) and GAMG (with the rigid-body near null space) converge on the cantilever and
+  // random matrices but not on the network tangent (BENCHMARKS.md).
   bool for_networks = true;
 };
 
 std::vector<Backend> direct_backends() {
   std::vector<Backend> b = {{{"sparse_lu"}}, {{"dense_lu"}}, {{"umfpack"}}};
   if (solve::have_petsc()) {
-    b.push_back({petsc("preonly", "lu")});
-    b.push_back({petsc("preonly", "lu", 0, "mumps")});
+    b.push_back({petsc("preonly", "lu", 0, "petsc")});
+    b.push_back({LinearSolverSettings("petsc")});  // the default: LU by MUMPS
     b.push_back({petsc("preonly", "lu", 0, "superlu")});
     b.push_back({petsc("preonly", "lu", 0, "umfpack")});
   }
@@ -73,7 +73,7 @@ std::vector<Backend> direct_backends() {
 std::vector<Backend> krylov_backends() {
   std::vector<Backend> b;
   if (!solve::have_petsc()) return b;
-  b.push_back({petsc("gmres", "ilu", 0), true});
+  b.push_back({petsc("gmres", "ilu", 0), true, false});  // breaks down on the network
   b.push_back({petsc("gmres", "ilu", 2), true});
   b.push_back({petsc("gmres", "asm", 1), true});
   b.push_back({petsc("gmres", "gamg"), true, false});
@@ -270,8 +270,8 @@ TEST(LinearSolvers, CrosslinkedNetworkRunIsTheSameWithEveryBackend) {
   const model::BeamModel m(d);
   std::vector<LinearSolverSettings> runs = {{"sparse_lu"}, {"umfpack"}};
   if (solve::have_petsc()) {
-    runs.push_back(LinearSolverSettings("petsc"));  // the default: gmres + ilu
-    runs.push_back(petsc("preonly", "lu", 0, "mumps"));
+    runs.push_back(LinearSolverSettings("petsc"));  // the default: LU by MUMPS
+    runs.push_back(petsc("gmres", "ilu", 1));
     runs.push_back(petsc("gmres", "asm", 1));
   }
   struct Outcome {
@@ -386,6 +386,7 @@ TEST(LinearSolvers, UnknownNamesAndBadSettingsAreRefused) {
   refused(s, "pc 'ilux'");
   s = LinearSolverSettings("petsc");
   s.petsc.ksp = "preonly";
+  s.petsc.pc = "ilu";
   refused(s, "needs pc lu");
   s = LinearSolverSettings("petsc");
   s.petsc.rtol = 0;
