@@ -31,7 +31,7 @@ SERIES = [
     ("assembly, residual", lambda r: r.get(P["k"] + "residual")),
     ("assembly, residual + tangent + sparse matrix",
      lambda r: _sum(r.get(P["k"] + "tangent"), r.get(P["k"] + "to_sparse"))),
-    ("linear solve (factorize + solve)", lambda r: _solver(r)),
+    ("linear solve (factorize + solve)", lambda r: _solver(r, P["solver"])),
     ("one Newton iteration", lambda r: r.get(P["k"] + "newton_iteration")),
 ]
 
@@ -65,10 +65,12 @@ def main():
     ap.add_argument("out")
     ap.add_argument("--x", default="dofs", choices=["dofs", "elements", "fibres"])
     ap.add_argument("--threads", type=int, default=1, help="thread count drawn solid")
+    ap.add_argument("--solver", default="sparse_lu", help="linear solver of the solve series")
     ap.add_argument("--metric", default="cpu", choices=["cpu", "wall"],
                     help="plot and fit CPU time (default: the machine is shared) or wall time")
     a = ap.parse_args()
     P["k"] = "cpu_" if a.metric == "cpu" else "t_"
+    P["solver"] = a.solver
     try:
         with open(a.results) as f:
             runs = json.load(f)
