@@ -121,7 +121,9 @@ struct Interaction::Impl {
   std::vector<std::vector<SamplePoint>> rule;  // per global element (participants only)
   std::vector<std::vector<Vec3>> ref_x;      // reference sections at the rule points
   std::vector<std::vector<Mat3>> ref_L;
-  std::map<std::pair<int, int>, std::shared_ptr<const potential::SsipLaw>> laws;  // beam pair
+  // Laws by (class of section 1, class of section 2); the class of each beam in each role.
+  std::map<std::pair<int, int>, std::shared_ptr<const potential::SsipLaw>> laws;
+  std::vector<int> class_a, class_b;  // per beam
   double cutoff = std::numeric_limits<double>::infinity();
 
   // Within one beam with a range: the section pairs are fixed in the reference
@@ -134,7 +136,9 @@ struct Interaction::Impl {
   std::vector<Group> fixed_groups;
   bool ranged = false;
 
-  const potential::SsipLaw& law(int ba, int bb) const { return *laws.at({ba, bb}); }
+  const potential::SsipLaw& law(int ba, int bb) const {
+    return *laws.at({class_a[ba], class_b[bb]});
+  }
   void offset(PairTerm& t, const Vec3& Xa, const Mat3& La, const Vec3& Xb, const Mat3& Lb) const {
     t.offset = true;
     t.R0 = La.transpose() * (Xb - Xa);
@@ -248,9 +252,31 @@ Interaction::Interaction(const InteractionDefinition& d, const std::vector<BeamP
       }
     }
   }
-  // Laws per ordered beam pair, built once per distinct pair of sections.
-  std::map<std::string, std::shared_ptr<const potential::SsipLaw>> cache;
+  // Laws per pair of section classes (beams whose cross-sections as section 1 / section 2
+  // of a pair are equal share a class): a network of identical fibres builds and stores one
+  // law, not one per beam pair (O(B^2) entries and keys for B beams).
+  const bool within = d.pairs == InteractionDefinition::Pairs::Within;
+  std::map<std::string, int> class_index;
+  std::vector<section::CrossSection> class_section;
+  // With elastic_limit the law carries the stiffness of beam a: one class per beam there.
+  auto classify = [&](const section::CrossSection& c, const std::string& owner) {
+    const auto [it, added] =
+        class_index.emplace(section_signature(c) + owner, int(class_section.size()));
+    if (added) class_section.push_back(c);
+    return it->second;
+  };
+  im.class_a.assign(beams.size(), -1);
+  im.class_b.assign(beams.size(), -1);
+  for (int b : beam_ids) {
+    const BeamDefinition& bd = beam_definitions[b];
+    const std::string owner = d.elastic_limit ? "|beam " + std::to_string(b) : "";
+    im.class_a[b] = classify(cross_section_of(bd, d.shape_a, d.density_a), owner);
+    im.class_b[b] = classify(cross_section_of(bd, within ? d.shape_a : d.shape_b,
+                                              within ? d.density_a : d.density_b), "");
+  }
   auto make = [&](int ba, int bb) {
+    const int ca = im.class_a[ba], cb = im.class_b[bb];
+    if (im.laws.count({ca, cb})) return;
     const BeamDefinition& da = beam_definitions[ba];
     const BeamDefinition& db = beam_definitions[bb];
     potential::SsipDefinition sd = d.ssip;
@@ -266,9 +292,6 @@ Interaction::Interaction(const InteractionDefinition& d, const std::vector<BeamP
       sd.C_R = f * Vec3(c.EA, c.GA2, c.GA3).asDiagonal();
       sd.C_Psi = f * Vec3(c.GIT, c.EI2, c.EI3).asDiagonal();
     }
-    const section::CrossSection sa = cross_section_of(da, d.shape_a, d.density_a);
-    const section::CrossSection sb = cross_section_of(db, d.pairs == InteractionDefinition::Pairs::Within ? d.shape_a : d.shape_b,
-                                                      d.pairs == InteractionDefinition::Pairs::Within ? d.density_a : d.density_b);
     if (needs_shape(sd.kind)) {
       for (const auto* bd : {&da, &db})
         if (bd->section.kind == SectionDefinition::Kind::Direct && !d.shape_a && !d.shape_b)
@@ -276,23 +299,22 @@ Interaction::Interaction(const InteractionDefinition& d, const std::vector<BeamP
                            "' has a stiffness-only section: a molecular law needs its shape "
                            "(give `section:` in the interaction)");
     }
-    const std::string key = section_signature(sa) + "|" + section_signature(sb) + "|" +
-                            std::to_string(d.elastic_limit ? ba : -1);
-    auto it = cache.find(key);
-    if (it == cache.end()) {
-      try {
-        it = cache.emplace(key, potential::make_ssip_law(sd, sa, sb)).first;
-      } catch (const std::exception& e) {
-        throw ModelError(where + e.what());
-      }
+    try {
+      im.laws[{ca, cb}] = potential::make_ssip_law(sd, class_section[ca], class_section[cb]);
+    } catch (const std::exception& e) {
+      throw ModelError(where + e.what());
     }
-    im.laws[{ba, bb}] = it->second;
   };
-  if (d.pairs == InteractionDefinition::Pairs::Within) {
+  if (within) {
     make(beam_ids[0], beam_ids[0]);
   } else {
-    for (std::size_t i = 0; i < beam_ids.size(); ++i)
-      for (std::size_t j = i + 1; j < beam_ids.size(); ++j) make(beam_ids[i], beam_ids[j]);
+    // Every class pair (class_a of beam i, class_b of beam j) with i < j, in O(B C): the
+    // classes of the beams after i (with one such beam each), swept from the end.
+    std::map<int, int> later;
+    for (std::size_t i = beam_ids.size(); i-- > 0;) {
+      for (const auto& [cb, bj] : later) make(beam_ids[i], bj);
+      later.emplace(im.class_b[beam_ids[i]], beam_ids[i]);
+    }
   }
   double law_cutoff = std::numeric_limits<double>::infinity();
   for (const auto& [k, l] : im.laws) law_cutoff = std::min(law_cutoff, l->cutoff());

@@ -155,7 +155,7 @@ class DistributedSolver final : public LinearSolver {
   }
 
   std::string description() const override {
-    return "petsc distributed on " + std::to_string(world().size) + " ranks (" + settings_.petsc.ksp +
+    return "petsc distributed on " + std::to_string(world().size) + " ranks (" + settings_.petsc.ksp_type() +
            " + " + settings_.petsc.pc + ")";
   }
 

@@ -90,9 +90,11 @@ class LinearSolver {
   // returns a huge x whose backward error is small, and Newton needs the residual anyway.
   static double relative_residual(const Eigen::SparseMatrix<double>& k, const Eigen::VectorXd& x,
                                   const Eigen::VectorXd& b);
-  // Above it a direct solution is refused. Backward-stable LU leaves ~1e-16 cond-weighted;
-  // the tangents of sectio's examples leave below 1e-12 (tests/solve).
-  static constexpr double kMaxRelativeResidual = 1e-6;
+  // Above it a direct solution is refused. Backward-stable LU leaves ~1e-16 cond-weighted,
+  // but slender beams are ill-conditioned (the elastica's tangent leaves 3e-6 and Newton
+  // still converges quadratically), while a missed zero pivot leaves O(1): the bound sits
+  // between, an inexact but useful Newton direction is kept.
+  static constexpr double kMaxRelativeResidual = 1e-3;
   mutable std::string error_;
   mutable int iterations_ = 0;
 };

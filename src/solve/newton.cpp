@@ -185,10 +185,16 @@ NewtonReport Newton::run(model::NodalState& state, double lambda,
     k.setFromTriplets(triplets.begin(), triplets.end());
     if (!linear_->factorize(k)) {
       rep.reason = "singular tangent (is the structure supported against rigid motion?)";
+      if (!linear_->last_error().empty()) rep.reason += "; linear solver: " + linear_->last_error();
       return rep;
     }
-    const Eigen::VectorXd dx_free = linear_->solve(impose ? Eigen::VectorXd(-r_free - kfc_dxc)
-                                                     : Eigen::VectorXd(-r_free));
+    Eigen::VectorXd dx_free;
+    std::string why;
+    if (!linear_->solve(impose ? Eigen::VectorXd(-r_free - kfc_dxc) : Eigen::VectorXd(-r_free),
+                        dx_free, &why)) {
+      rep.reason = "linear solver failed at iteration " + std::to_string(it) + ": " + why;
+      return rep;
+    }
     Eigen::VectorXd dx = Eigen::VectorXd::Zero(model_.num_dofs());
     if (impose) dx = prescribed;
     impose = false;
