@@ -191,7 +191,9 @@ NewtonReport Newton::run(model::NodalState& state, double lambda,
     Eigen::VectorXd dx_free;
     std::string why;
     if (!linear_->solve(impose ? Eigen::VectorXd(-r_free - kfc_dxc) : Eigen::VectorXd(-r_free),
-                        dx_free, &why)) {
+                        dx_free, &why) &&
+        !(dx_free.size() == nf && !dx_free.allFinite())) {
+      // (A non-finite solution goes on to the check below, which names the dofs.)
       rep.reason = "linear solver failed at iteration " + std::to_string(it) + ": " + why;
       return rep;
     }

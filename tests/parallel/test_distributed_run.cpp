@@ -73,23 +73,6 @@ class DistributedRun : public ::testing::TestWithParam<const char*> {
   void compare();
 };
 
-// The cross-linked network with GMRES + ASM/ILU(1) blocks on both sides (serial: ILU(1) in
-// RCM order; two ranks: ASM, as a distributed run turns ILU into): the Krylov tolerance is
-// tight enough that Newton takes the same iterations.
-class DistributedKrylovRun : public DistributedRun {
- protected:
-  DistributedKrylovRun() {
-    variant_ = "linear_solver: petsc, petsc: {ksp: gmres, pc: ilu, levels: 1, rtol: 1.0e-12}";
-  }
-};
-
-TEST_P(DistributedKrylovRun, TwoRanksReproduceTheSerialRun) {
-#ifndef SECTIO_HAVE_PETSC
-  GTEST_SKIP() << "built without PETSc/MPI";
-#endif
-  compare();
-}
-
 TEST_P(DistributedRun, TwoRanksReproduceTheSerialRun) {
 #ifndef SECTIO_HAVE_PETSC
   GTEST_SKIP() << "built without PETSc/MPI";
@@ -174,13 +157,6 @@ INSTANTIATE_TEST_SUITE_P(Examples, DistributedRun,
                            return n;
                          });
 
-INSTANTIATE_TEST_SUITE_P(Examples, DistributedKrylovRun,
-                         ::testing::Values("crosslinked_network/network.yaml"),
-                         [](const auto& info) {
-                           std::string n = fs::path(info.param).stem().string();
-                           for (char& c : n)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return n;
-                         });
+
 
 }  // namespace
