@@ -4,7 +4,7 @@
 // threads and collects the JSON lines into bench/results/network_scale.json.
 //
 //   network_scale (--fibres N [--seed S] [--box Lx,Ly,Lz] [--elements E] | --model FILE)
-//                 [--repeats R]
+//                 [--repeats R] [--no-warmup] [--baseline-triplets]
 //                 [--solvers sparse_lu,umfpack,...|none] [--no-newton] [--label TEXT]
 //
 // Timed separately, wall-clock medians of R repeats after one warm-up (seconds):
@@ -12,10 +12,13 @@
 //                 and one box per element enlarged by half the cutoff, as Interaction does;
 //   pair_search   interaction::overlapping_pairs on those boxes, skipping same-beam pairs;
 //   residual      BeamModel::assemble_internal without tangent;
-//   tangent       with the tangent through Newton's inserter (free-dof triplets), not
-//                 counting setFromTriplets; tangent_noop: the same with an inserter that
-//                 drops the blocks (the difference is the serial triplet scatter);
-//   to_sparse     SparseMatrix::setFromTriplets on those triplets;
+//   first_tangent the first assembly with the tangent through Newton's assembler
+//                 (solve/sparse_assembler.hpp), which builds the sparsity pattern;
+//   tangent       a further assembly into the kept pattern (every later Newton iteration);
+//                 tangent_noop: the same with an inserter that drops the blocks (the
+//                 difference is the serial scatter); to_sparse: the assembler's finish();
+//   with --baseline-triplets also the path it replaced: free-dof triplets
+//                 (tangent_triplets) and setFromTriplets (to_sparse_triplets);
 //   residual/tangent of the same model without interactions (elements + couplings);
 //   per linear solver: analyze + factorize (first call), factorize (pattern reused), solve;
 //   newton_iteration  solve::Newton::run with max_iterations 1 minus max_iterations 0 at the
@@ -52,6 +55,7 @@
 #include "model/interactions.hpp"
 #include "solve/linear_solver.hpp"
 #include "solve/newton.hpp"
+#include "solve/sparse_assembler.hpp"
 
 #include "model/network_generator.hpp"
 
@@ -76,8 +80,10 @@ double cpu_now() {
 double g_last_cpu = 0;
 
 // Median wall time of `repeats` calls after one untimed warm-up call.
+// (--no-warmup: no warm-up call, for the largest networks where one call takes minutes.)
+bool g_warmup = true;
 double median_time(int repeats, const std::function<void()>& f) {
-  f();
+  if (g_warmup) f();
   std::vector<std::pair<double, double>> t;
   for (int r = 0; r < repeats; ++r) {
     const double t0 = now(), c0 = cpu_now();
@@ -171,6 +177,7 @@ struct Options {
   int repeats = 3;
   std::vector<std::string> solvers{"sparse_lu"};
   bool newton = true;
+  bool baseline_triplets = false;
 };
 
 Options parse(int argc, char** argv) {
@@ -200,6 +207,10 @@ Options parse(int argc, char** argv) {
       o.solvers = v == "none" ? std::vector<std::string>{} : split(v);
     } else if (a == "--no-newton") {
       o.newton = false;
+    } else if (a == "--no-warmup") {
+      g_warmup = false;
+    } else if (a == "--baseline-triplets") {
+      o.baseline_triplets = true;
     } else if (a == "--label") {
       o.label = value();
     } else {
@@ -337,32 +348,68 @@ int run(const Options& o) {
 
   Eigen::VectorXd f;
   j.timed("t_residual", median_time(o.repeats, [&] { m.assemble_internal(s0, f, nullptr); }));
-  TripletSink sink{map, {}};
-  const model::MatrixInserter insert = sink.inserter();
+  // Newton's path: blocks of the free dofs into the assembler's kept pattern. The first
+  // assembly builds the pattern (entries outside it merged in chunks), later ones add
+  // into it (t_tangent, what every further Newton iteration pays).
+  solve::SparseAssembler assembler(map.num_free());
+  double inserted = 0;
+  std::vector<int> free_index;
+  const model::MatrixInserter insert = [&](const std::vector<int>& dofs, const Eigen::MatrixXd& k) {
+    free_index.resize(dofs.size());
+    int nfree = 0;
+    for (std::size_t a = 0; a < dofs.size(); ++a) {
+      free_index[a] = map.free_of_global[dofs[a]];
+      nfree += free_index[a] >= 0;
+    }
+    inserted += double(nfree) * nfree;
+    assembler.add(free_index, k);
+  };
   auto tangent = [&] {
-    sink.triplets.clear();
+    inserted = 0;
+    assembler.begin();
     m.assemble_internal(s0, f, &insert);
   };
+  {
+    const bool warmup = g_warmup;
+    g_warmup = false;  // the first assembly is the one that builds the pattern
+    j.timed("t_first_tangent", median_time(1, [&] {
+              tangent();
+              assembler.finish();
+            }));
+    g_warmup = warmup;
+  }
+  j.num("rss_first_tangent_mib", peak_rss_mib());
   j.timed("t_tangent", median_time(o.repeats, tangent));
   const model::MatrixInserter noop = [](const std::vector<int>&, const Eigen::MatrixXd&) {};
   j.timed("t_tangent_noop", median_time(o.repeats, [&] { m.assemble_internal(s0, f, &noop); }));
   tangent();
-  Eigen::SparseMatrix<double> k(map.num_free(), map.num_free());
-  j.timed("t_to_sparse", median_time(o.repeats, [&] {
-          k.setFromTriplets(sink.triplets.begin(), sink.triplets.end());
-        }));
-  j.num("triplets", double(sink.triplets.size())).num("nnz", double(k.nonZeros()));
+  j.timed("t_to_sparse", median_time(o.repeats, [&] { assembler.finish(); }));
+  const Eigen::SparseMatrix<double>& k = assembler.matrix();
+  j.num("triplets", inserted).num("nnz", double(k.nonZeros()));
   j.str("hash_residual", bits_hash(f.data(), std::size_t(f.size())));
-  k.makeCompressed();
   j.str("hash_tangent", bits_hash(k.valuePtr(), std::size_t(k.nonZeros())));
   j.num("rss_assembled_mib", peak_rss_mib());
+  if (o.baseline_triplets) {
+    // The path the assembler replaced: a triplet list and setFromTriplets per iteration.
+    TripletSink sink{map, {}};
+    const model::MatrixInserter ins = sink.inserter();
+    j.timed("t_tangent_triplets", median_time(o.repeats, [&] {
+              sink.triplets.clear();
+              m.assemble_internal(s0, f, &ins);
+            }));
+    Eigen::SparseMatrix<double> kt(map.num_free(), map.num_free());
+    j.timed("t_to_sparse_triplets", median_time(o.repeats, [&] {
+              kt.setFromTriplets(sink.triplets.begin(), sink.triplets.end());
+            }));
+    j.num("max_difference_triplets", (Eigen::SparseMatrix<double>(kt - k)).coeffs().cwiseAbs().maxCoeff());
+    j.num("rss_triplets_mib", peak_rss_mib());
+  }
   // Right-hand side: the free residual at the first load step's load (as in Newton).
   const Eigen::VectorXd load = m.external_load() / std::max(1, def.solver.load_steps);
   Eigen::VectorXd rhs(map.num_free());
   for (int fr = 0; fr < map.num_free(); ++fr)
     rhs(fr) = load(map.global_of_free[fr]) - f(map.global_of_free[fr]);
   if (rhs.norm() == 0) rhs.setOnes();  // displacement-controlled: any right-hand side
-  sink.triplets = {};                   // release before the factorizations
 
   // The same model without interactions: elements and couplings only.
   {

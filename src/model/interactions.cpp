@@ -429,43 +429,54 @@ double Interaction::assemble(const NodalState& state, bool want_tangent,
                                [&](const Task& t) { return !(*owned)[t.ea]; }),
                 tasks.end());
   const int nt = int(tasks.size());
-  std::vector<LocalSystem> out(nt);
   std::vector<interaction::PairIntegration> info(nt);
   std::vector<std::vector<interaction::SampleLoad>> la(record && !im.ranged ? nt : 0),
       lb(record && !im.ranged ? nt : 0);
-#pragma omp parallel for schedule(dynamic, 4) if (nt >= 16)
-  for (int k = 0; k < nt; ++k) {
-    Task& t = tasks[k];
-    const auto& terms = t.terms ? *t.terms : t.own_terms;
-    std::vector<beam::SectionKinematics> ka_local, kb_local;
-    const std::vector<beam::SectionKinematics>* ka = &kin[t.ea];
-    const std::vector<beam::SectionKinematics>* kb = &kin[t.eb];
-    if (im.ranged) {
-      for (double xi : t.xa) ka_local.push_back(els[t.ea].element.section(views[t.ea].x, views[t.ea].R, xi));
-      for (double xi : t.xb) kb_local.push_back(els[t.eb].element.section(views[t.eb].x, views[t.eb].R, xi));
-      ka = &ka_local;
-      kb = &kb_local;
-    }
-    if (!la.empty()) {
-      la[k].assign(ka->size(), {});
-      lb[k].assign(kb->size(), {});
-    }
-    info[k] = interaction::integrate_pairs(im.law(im.beam_of[t.ea], im.beam_of[t.eb]), views[t.ea],
-                                           *ka, views[t.eb], *kb, terms, im.cutoff, want_tangent,
-                                           out[k], la.empty() ? nullptr : &la[k],
-                                           la.empty() ? nullptr : &lb[k]);
-    out[k].dofs = dofs_of(t.ea, t.eb);
-  }
+  // Pairs are integrated in parallel and added in task order, a block at a time: only one
+  // block of 36 x 36 pair tangents is held (a 10,000-fibre network has 3.6e5 element pairs,
+  // 3.8 GB of tangents), and the order of the sums, so the result bits, stays that of the
+  // task list whatever the number of threads.
+  constexpr int kBlock = 4096;
+  std::vector<LocalSystem> out(std::min(nt, kBlock));
   double energy = 0;
-  for (int k = 0; k < nt; ++k) {
-    if (!out[k].residual.allFinite() || !std::isfinite(out[k].energy) ||
-        (want_tangent && !out[k].tangent.allFinite()))
-      throw std::domain_error("non-finite interaction '" + im.def.name + "' between beam '" +
-                              im.beam_names[im.beam_of[tasks[k].ea]] + "' and beam '" +
-                              im.beam_names[im.beam_of[tasks[k].eb]] +
-                              "' (sections too close for the law? see regularization)");
-    energy += out[k].energy;
-    add(out[k]);
+  for (int begin = 0; begin < nt; begin += kBlock) {
+    const int end = std::min(nt, begin + kBlock);
+#pragma omp parallel for schedule(dynamic, 4) if (end - begin >= 16)
+    for (int k = begin; k < end; ++k) {
+      Task& t = tasks[k];
+      LocalSystem& o = out[k - begin];
+      o = LocalSystem{};  // integrate_pairs adds into a fresh system
+      const auto& terms = t.terms ? *t.terms : t.own_terms;
+      std::vector<beam::SectionKinematics> ka_local, kb_local;
+      const std::vector<beam::SectionKinematics>* ka = &kin[t.ea];
+      const std::vector<beam::SectionKinematics>* kb = &kin[t.eb];
+      if (im.ranged) {
+        for (double xi : t.xa) ka_local.push_back(els[t.ea].element.section(views[t.ea].x, views[t.ea].R, xi));
+        for (double xi : t.xb) kb_local.push_back(els[t.eb].element.section(views[t.eb].x, views[t.eb].R, xi));
+        ka = &ka_local;
+        kb = &kb_local;
+      }
+      if (!la.empty()) {
+        la[k].assign(ka->size(), {});
+        lb[k].assign(kb->size(), {});
+      }
+      info[k] = interaction::integrate_pairs(im.law(im.beam_of[t.ea], im.beam_of[t.eb]), views[t.ea],
+                                             *ka, views[t.eb], *kb, terms, im.cutoff, want_tangent,
+                                             o, la.empty() ? nullptr : &la[k],
+                                             la.empty() ? nullptr : &lb[k]);
+      o.dofs = dofs_of(t.ea, t.eb);
+    }
+    for (int k = begin; k < end; ++k) {
+      const LocalSystem& o = out[k - begin];
+      if (!o.residual.allFinite() || !std::isfinite(o.energy) ||
+          (want_tangent && !o.tangent.allFinite()))
+        throw std::domain_error("non-finite interaction '" + im.def.name + "' between beam '" +
+                                im.beam_names[im.beam_of[tasks[k].ea]] + "' and beam '" +
+                                im.beam_names[im.beam_of[tasks[k].eb]] +
+                                "' (sections too close for the law? see regularization)");
+      energy += o.energy;
+      add(o);
+    }
   }
   if (record) {
     record->name = im.def.name;

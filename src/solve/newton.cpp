@@ -19,7 +19,8 @@ std::string format(const char* fmt, double a) {
 
 Newton::Newton(const model::BeamModel& m, const NewtonOptions& o, std::ostream& log)
     : model_(m), opt_(o), log_(log), map_(m.constrained()),
-      distributed_(mpi::world().size > 1) {
+      distributed_(mpi::world().size > 1),
+      assembler_(std::make_unique<SparseAssembler>(map_.num_free())) {
   if (!distributed_) {
     linear_ = make_linear_solver(o.linear_solver);
     // Algebraic multigrid (PETSc GAMG) coarsens with the rigid-body modes of the free dofs.
@@ -61,28 +62,28 @@ NewtonReport Newton::run(model::NodalState& state, double lambda,
   NewtonReport rep;
   const int nf = map_.num_free();
   Eigen::VectorXd f_int, f_extra;
-  std::vector<Eigen::Triplet<double>> triplets;
+  // The free-dof tangent, assembled into a pattern kept across the iterations (and steps:
+  // the assembler lives as long as this solver).
+  SparseAssembler& tangent = *assembler_;
+  std::vector<int> free;
   Eigen::VectorXd kfc_dxc(nf);  // K_fc dx_c, for the prescribed increment
   bool impose = prescribed.size() > 0 && prescribed.lpNorm<Eigen::Infinity>() > 0;
   model::MatrixInserter insert = [&](const std::vector<int>& dofs, const Eigen::MatrixXd& k) {
+    free.resize(dofs.size());
+    for (std::size_t a = 0; a < dofs.size(); ++a) free[a] = map_.free_of_global[dofs[a]];
+    tangent.add(free, k);
+    if (!impose) return;
     for (std::size_t a = 0; a < dofs.size(); ++a) {
-      const int fa = map_.free_of_global[dofs[a]];
-      if (fa < 0) continue;
-      for (std::size_t b = 0; b < dofs.size(); ++b) {
-        const int fb = map_.free_of_global[dofs[b]];
-        if (fb >= 0) {
-          triplets.emplace_back(fa, fb, k(a, b));
-        } else if (impose) {
-          kfc_dxc(fa) += k(a, b) * prescribed(dofs[b]);
-        }
-      }
+      if (free[a] < 0) continue;
+      for (std::size_t b = 0; b < dofs.size(); ++b)
+        if (free[b] < 0) kfc_dxc(free[a]) += k(a, b) * prescribed(dofs[b]);
     }
   };
   const Eigen::VectorXd load = lambda * model_.external_load();
   double first_norm = -1;
   double last_increment = std::numeric_limits<double>::infinity();
   for (int it = 0;; ++it) {
-    triplets.clear();
+    tangent.begin();
     kfc_dxc.setZero();
     std::string failure;
     try {
@@ -181,8 +182,7 @@ NewtonReport Newton::run(model::NodalState& state, double lambda,
       rep.reason = "residual diverging";
       return rep;
     }
-    Eigen::SparseMatrix<double> k(nf, nf);
-    k.setFromTriplets(triplets.begin(), triplets.end());
+    const Eigen::SparseMatrix<double>& k = tangent.finish();
     if (!linear_->factorize(k)) {
       rep.reason = "singular tangent (is the structure supported against rigid motion?)";
       if (!linear_->last_error().empty()) rep.reason += "; linear solver: " + linear_->last_error();

@@ -12,6 +12,7 @@
 
 #include "model/beam_model.hpp"
 #include "solve/linear_solver.hpp"
+#include "solve/sparse_assembler.hpp"
 
 namespace sectio::solve {
 
@@ -81,6 +82,7 @@ class Newton {
   std::ostream& log_;
   DofMap map_;
   bool distributed_ = false;  // a run of several MPI ranks (solve/distributed.hpp)
+  std::unique_ptr<SparseAssembler> assembler_;  // the tangent and its kept pattern
   std::unique_ptr<LinearSolver> linear_;
 };
 
