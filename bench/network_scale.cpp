@@ -481,7 +481,7 @@ int run(const Options& o) {
     };
     const double t0 = newton_time(0), c0 = g_last_cpu;
     const double t1 = newton_time(1), c1 = g_last_cpu;
-    {
+    if (g_warmup) {  // (one more whole iteration: skipped for the largest networks)
       solve::NewtonOptions no;
       no.max_iterations = 1;
       no.linear_solver = o.solvers.front();

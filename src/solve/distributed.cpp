@@ -10,6 +10,7 @@
 #include <petscmat.h>
 
 #include "solve/petsc_solver.hpp"
+#include "solve/sparsity_pattern.hpp"
 #endif
 
 namespace sectio::solve::mpi {
@@ -164,6 +165,19 @@ class DistributedSolver final : public LinearSolver {
     const PetscInt n = k.rows(), m = end_ - first_;
     // Rows of this rank's contributions, in PETSc's row-major insertion order.
     const Eigen::SparseMatrix<double, Eigen::RowMajor> rows(k);
+    // Every rank's contributions keep their pattern (Newton iterations between two pair
+    // searches that find new pairs): the matrix keeps its layout, and the factorization
+    // its symbolic analysis, only the values are added anew.
+    const bool same = pattern_.same_as(k);
+    if (a_ && !any(!same)) {
+      SECTIO_PETSC_TRY(MatZeroEntries(a_));
+      SECTIO_PETSC_TRY(insert(a_, rows));
+      SECTIO_PETSC_TRY(MatAssemblyBegin(a_, MAT_FINAL_ASSEMBLY));
+      SECTIO_PETSC_TRY(MatAssemblyEnd(a_, MAT_FINAL_ASSEMBLY));
+      SECTIO_PETSC_TRY(KSPSetOperators(ksp_, a_, a_));
+      SECTIO_PETSC_TRY(KSPSetUp(ksp_));
+      return true;
+    }
     // The pattern may change between iterations (the pair search finds new element
     // pairs): a MATPREALLOCATOR pass counts the nonzeros of every owned row, including
     // the parts other ranks send, so that the real matrix is allocated exactly.
@@ -176,6 +190,7 @@ class DistributedSolver final : public LinearSolver {
     SECTIO_PETSC_TRY(MatAssemblyBegin(pre, MAT_FINAL_ASSEMBLY));
     SECTIO_PETSC_TRY(MatAssemblyEnd(pre, MAT_FINAL_ASSEMBLY));
     if (a_) MatDestroy(&a_);
+    pattern_.invalidate();  // valid again once the new matrix is set up
     SECTIO_PETSC_TRY(MatCreate(PETSC_COMM_WORLD, &a_));
     SECTIO_PETSC_TRY(MatSetType(a_, MATAIJ));
     SECTIO_PETSC_TRY(MatSetSizes(a_, m, m, n, n));
@@ -193,6 +208,7 @@ class DistributedSolver final : public LinearSolver {
       SECTIO_PETSC_TRY(KSPSetOperators(ksp_, a_, a_));
     }
     SECTIO_PETSC_TRY(KSPSetUp(ksp_));
+    pattern_.same_as(k);
     return true;
   }
 
@@ -260,6 +276,7 @@ class DistributedSolver final : public LinearSolver {
   LinearSolverSettings settings_;
   int first_, end_;
   Eigen::MatrixXd modes_;  // near-null space, this rank's rows
+  SparsityPattern pattern_;  // of the last matrix set up (this rank's contributions)
   Mat a_ = nullptr;
   KSP ksp_ = nullptr;
   Vec x_ = nullptr, b_ = nullptr, all_ = nullptr;

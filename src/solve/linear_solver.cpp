@@ -1,4 +1,5 @@
 #include "solve/linear_solver.hpp"
+#include "solve/sparsity_pattern.hpp"
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
@@ -15,33 +16,6 @@
 
 namespace sectio::solve {
 namespace {
-
-// The sparsity pattern of a compressed matrix, to tell when a symbolic analysis can be
-// reused: the same number of nonzeros is not enough (a pair search may swap entries).
-class Pattern {
- public:
-  // True if k has the stored pattern; otherwise stores k's.
-  bool same_as(const Eigen::SparseMatrix<double>& k) {
-    const Eigen::Index n = k.outerSize(), nnz = k.nonZeros();
-    const bool same = valid_ && rows_ == k.rows() && outer_.size() == std::size_t(n + 1) &&
-                      inner_.size() == std::size_t(nnz) &&
-                      std::equal(outer_.begin(), outer_.end(), k.outerIndexPtr()) &&
-                      std::equal(inner_.begin(), inner_.end(), k.innerIndexPtr());
-    if (!same) {
-      rows_ = k.rows();
-      outer_.assign(k.outerIndexPtr(), k.outerIndexPtr() + n + 1);
-      inner_.assign(k.innerIndexPtr(), k.innerIndexPtr() + nnz);
-      valid_ = true;
-    }
-    return same;
-  }
-  void invalidate() { valid_ = false; }
-
- private:
-  bool valid_ = false;
-  Eigen::Index rows_ = 0;
-  std::vector<int> outer_, inner_;
-};
 
 class SparseLuSolver final : public LinearSolver {
  public:
@@ -76,7 +50,7 @@ class SparseLuSolver final : public LinearSolver {
   using Lu = Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>>;
   Eigen::SparseMatrix<double> k_;
   Lu lu_;
-  Pattern pattern_;
+  SparsityPattern pattern_;
 };
 
 class DenseLuSolver final : public LinearSolver {
@@ -142,7 +116,7 @@ class UmfpackSolver final : public LinearSolver {
  private:
   Eigen::SparseMatrix<double> k_;
   Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu_;
-  Pattern pattern_;
+  SparsityPattern pattern_;
 };
 
 const std::vector<std::string> kPetscKsp = {"", "preonly", "gmres", "fgmres", "bcgs", "cg"};
