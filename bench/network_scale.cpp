@@ -389,6 +389,7 @@ int run(const Options& o) {
   j.str("hash_residual", bits_hash(f.data(), std::size_t(f.size())));
   j.str("hash_tangent", bits_hash(k.valuePtr(), std::size_t(k.nonZeros())));
   j.num("rss_assembled_mib", peak_rss_mib());
+  std::cerr << "partial: " << j.text() << std::endl;  // long runs: what is measured so far
   if (o.baseline_triplets) {
     // The path the assembler replaced: a triplet list and setFromTriplets per iteration.
     TripletSink sink{map, {}};
@@ -454,6 +455,7 @@ int run(const Options& o) {
         sj.str("error", "factorization failed");
       }
       sj.num("rss_mib", peak_rss_mib());
+      std::cerr << "partial " << name << ": " << sj.text() << std::endl;
     }
     solvers << (first ? "" : ",") << '"' << name << "\":" << sj.text();
     first = false;

@@ -8,8 +8,9 @@
 # Environment: SIZES (default "100 1000 10000"), THREADS ("1 2"), REPEATS (3; REPEATS_BIG,
 # default 1, for N >= 1000: each timing is then one call after a warm-up call), SOLVERS
 # (linear solvers for N <= 1000, default "sparse_lu"; names that make_linear_solver does
-# not know are reported as unavailable), SOLVERS_BIG (for N > 1000, default "none": a direct
-# solve of ~1e6 dofs does not fit this machine's time), MODEL_DIR (instead of --fibres N,
+# not know are reported as unavailable), SOLVERS_BIG (for N > 1000, default "petsc": MUMPS,
+# the one direct solver that factorizes ~1e6 dofs in minutes here), THREADS_BIG (for
+# N > 1000, default "1"; such runs take one call per timing, no warm-up), MODEL_DIR (instead of --fibres N,
 # run the model files MODEL_DIR/network_N.yaml), OUT (default bench/results/network_scale.json),
 # NO_PLOT=1 to skip the plot.
 set -euo pipefail
@@ -23,9 +24,12 @@ tmp=$(mktemp)
 trap 'rm -f "$tmp"' EXIT
 export OMP_DYNAMIC=false
 for n in ${SIZES:-100 1000 10000}; do
-  for t in ${THREADS:-1 2}; do
+  threads=${THREADS:-1 2}
+  [ "$n" -gt 1000 ] && threads=${THREADS_BIG:-1}
+  for t in $threads; do
     solvers=${SOLVERS:-sparse_lu}
-    [ "$n" -gt 1000 ] && solvers=${SOLVERS_BIG:-none}
+    extra=()
+    [ "$n" -gt 1000 ] && solvers=${SOLVERS_BIG:-petsc} && extra=(--no-warmup)
     repeats=${REPEATS:-3}
     [ "$n" -ge 1000 ] && repeats=${REPEATS_BIG:-1}
     if [ -n "${MODEL_DIR:-}" ]; then
@@ -37,7 +41,7 @@ for n in ${SIZES:-100 1000 10000}; do
     fi
     echo "N = $n, $t thread(s), solvers $solvers ..." >&2
     line=$(OMP_NUM_THREADS=$t "$exe" "${src[@]}" --label "N=$n" --repeats "$repeats" \
-             --solvers "$solvers")
+             --solvers "$solvers" "${extra[@]}")
     echo "$line" | tee -a "$tmp" >&2
   done
 done

@@ -46,6 +46,7 @@ void finish() {}
 void sum(Eigen::VectorXd&) {}
 double sum(double x) { return x; }
 bool any(bool x) { return x; }
+std::string first_message(const std::string& message) { return message; }
 std::unique_ptr<LinearSolver> make_distributed_solver(const LinearSolverSettings&, int, int) {
   throw std::logic_error("distributed solver without PETSc");
 }
@@ -99,6 +100,18 @@ bool any(bool x) {
   return out != 0;
 }
 
+std::string first_message(const std::string& message) {
+  if (g_world.size == 1) return message;
+  int mine = message.empty() ? g_world.size : g_world.rank, owner = g_world.size;
+  MPI_Allreduce(&mine, &owner, 1, MPI_INT, MPI_MIN, PETSC_COMM_WORLD);
+  if (owner == g_world.size) return "";
+  int length = g_world.rank == owner ? static_cast<int>(message.size()) : 0;
+  MPI_Bcast(&length, 1, MPI_INT, owner, PETSC_COMM_WORLD);
+  std::string text = g_world.rank == owner ? message : std::string(length, ' ');
+  MPI_Bcast(text.data(), length, MPI_CHAR, owner, PETSC_COMM_WORLD);
+  return text;
+}
+
 namespace {
 
 // PETSc calls return an error code; any failure makes the whole operation fail on every
@@ -132,7 +145,9 @@ class DistributedSolver final : public LinearSolver {
     } catch (const std::exception& e) {  // configure_ksp: PETSc's message
       error_ = e.what();
     }
-    if (any(!ok)) return fail(error_.empty() ? "PETSc setup failed on another rank" : error_);
+    const std::string why =
+        first_message(ok ? "" : error_.empty() ? "PETSc setup failed on rank " + std::to_string(world().rank) : error_);
+    if (!why.empty()) return fail(why);
     return succeed();
   }
 
@@ -140,8 +155,10 @@ class DistributedSolver final : public LinearSolver {
     auto* self = const_cast<DistributedSolver*>(this);
     error_.clear();
     const bool ok = self->solve_into(rhs, x);
-    if (any(!ok)) {
-      fail(error_.empty() ? "PETSc solve failed on another rank" : error_);
+    const std::string reason =
+        first_message(ok ? "" : error_.empty() ? "PETSc solve failed on rank " + std::to_string(world().rank) : error_);
+    if (!reason.empty()) {
+      fail(reason);
       if (why) *why = error_;
       return false;
     }

@@ -38,6 +38,9 @@ void sum(Eigen::VectorXd& v);
 double sum(double x);
 // True on every rank if it is true on any rank.
 bool any(bool x);
+// On every rank: the message of the lowest rank whose `message` is not empty ("" if all
+// are), so that rank 0, which alone logs, can name what failed on another rank.
+std::string first_message(const std::string& message);
 
 // The distributed PETSc solver of a run with world().size > 1. factorize() receives the
 // rank's partial tangent (its own contributions, any rows of the n x n free system);

@@ -96,10 +96,10 @@ NewtonReport Newton::run(model::NodalState& state, double lambda,
       // Non-finite element output: the assembly names the beam and element.
       failure = std::string(e.what()) + " at iteration " + std::to_string(it);
     }
-    if (distributed_ ? mpi::any(!failure.empty()) : !failure.empty()) {
-      rep.reason = failure.empty() ? "non-finite assembly on another rank at iteration " +
-                                         std::to_string(it) + " (its log names the element)"
-                                   : failure;
+    // (Distributed: every rank stops, with the message of the first rank that failed.)
+    if (distributed_) failure = mpi::first_message(failure);
+    if (!failure.empty()) {
+      rep.reason = failure;
       return rep;
     }
     if (distributed_) {

@@ -53,12 +53,46 @@ void SparseAssembler::merge_pending() {
   if (pending_.empty()) return;
   ++growths_;
   Eigen::SparseMatrix<double> extra(k_.rows(), k_.cols());
-  extra.setFromTriplets(pending_.begin(), pending_.end());
+  extra.setFromTriplets(pending_.begin(), pending_.end());  // sorted, duplicates summed
   pending_.clear();
-  // The sum keeps the union of both patterns, zero values included.
-  Eigen::SparseMatrix<double> sum = k_ + extra;
-  k_ = std::move(sum);
-  k_.makeCompressed();
+  // The union of the two patterns, column by column, allocated once at its exact size:
+  // Eigen's k_ + extra grows its storage by doubling, 3x the matrix at the peak (11 GB
+  // for the 10,000-fibre network), this holds the old and the new matrix only.
+  const Eigen::Index n = k_.outerSize();
+  auto merge_column = [&](Eigen::Index c, auto&& emit) {
+    Eigen::SparseMatrix<double>::InnerIterator a(k_, c), b(extra, c);
+    while (a || b) {
+      if (b && (!a || b.index() < a.index())) {
+        emit(b.index(), b.value());
+        ++b;
+      } else if (a && (!b || a.index() < b.index())) {
+        emit(a.index(), a.value());
+        ++a;
+      } else {
+        emit(a.index(), a.value() + b.value());
+        ++a;
+        ++b;
+      }
+    }
+  };
+  Eigen::Index total = 0;
+  for (Eigen::Index c = 0; c < n; ++c) merge_column(c, [&](Eigen::Index, double) { ++total; });
+  Eigen::SparseMatrix<double> merged(k_.rows(), k_.cols());
+  merged.resizeNonZeros(total);
+  int* outer = merged.outerIndexPtr();
+  int* inner = merged.innerIndexPtr();
+  double* value = merged.valuePtr();
+  Eigen::Index at = 0;
+  outer[0] = 0;
+  for (Eigen::Index c = 0; c < n; ++c) {
+    merge_column(c, [&](Eigen::Index r, double v) {
+      inner[at] = static_cast<int>(r);
+      value[at] = v;
+      ++at;
+    });
+    outer[c + 1] = static_cast<int>(at);
+  }
+  k_.swap(merged);
 }
 
 }  // namespace sectio::solve

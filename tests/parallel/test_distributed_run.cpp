@@ -67,11 +67,39 @@ std::string with_solver(const std::string& model, const std::string& out, const 
   return out;
 }
 
+// Test name of an example path: its stem, non-alphanumerics as '_'.
+std::string example_name(const ::testing::TestParamInfo<const char*>& info) {
+  std::string n = fs::path(info.param).stem().string();
+  for (char& c : n)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return n;
+}
+
 class DistributedRun : public ::testing::TestWithParam<const char*> {
  protected:
   std::string variant_;  // extra solver keys, empty = the example as it is
   void compare();
 };
+
+// A PETSc Krylov solve on both sides: GMRES + ILU(1) (RCM order) serially, GMRES + ASM with
+// ILU(1) blocks on two ranks (what a distributed run turns ILU into), tolerance tight enough
+// that Newton takes the same iterations. On the crossed fibres, whose SSIP couples the two
+// ranks' beams. (Not on the penalty-coupled elbow or the cross-linked network: there the
+// stiff links between the ranks' blocks leave ASM a poor preconditioner, GMRES breaks down
+// or stalls and the steps are cut back, see docs/cluster.md, "Limits".)
+class DistributedKrylovRun : public DistributedRun {
+ protected:
+  DistributedKrylovRun() {
+    variant_ = "linear_solver: petsc, petsc: {ksp: gmres, pc: ilu, levels: 1, rtol: 1.0e-12}";
+  }
+};
+
+TEST_P(DistributedKrylovRun, TwoRanksReproduceTheSerialRun) {
+#ifndef SECTIO_HAVE_PETSC
+  GTEST_SKIP() << "built without PETSc/MPI";
+#endif
+  compare();
+}
 
 TEST_P(DistributedRun, TwoRanksReproduceTheSerialRun) {
 #ifndef SECTIO_HAVE_PETSC
@@ -150,13 +178,10 @@ INSTANTIATE_TEST_SUITE_P(Examples, DistributedRun,
                          ::testing::Values("crossed_fibers_debye/circle.yaml",
                                            "elbow/elbow_lagrange.yaml",
                                            "crosslinked_network/network.yaml"),
-                         [](const auto& info) {
-                           std::string n = fs::path(info.param).stem().string();
-                           for (char& c : n)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return n;
-                         });
+                         example_name);
 
-
+INSTANTIATE_TEST_SUITE_P(Examples, DistributedKrylovRun,
+                         ::testing::Values("crossed_fibers_debye/circle.yaml"),
+                         example_name);
 
 }  // namespace
