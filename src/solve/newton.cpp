@@ -82,6 +82,8 @@ NewtonReport Newton::run(model::NodalState& state, double lambda,
   const Eigen::VectorXd load = lambda * model_.external_load();
   double first_norm = -1;
   double last_increment = std::numeric_limits<double>::infinity();
+  double previous_increment = last_increment;
+  double previous_rnorm[2] = {0, 0};  // of the last two iterations
   for (int it = 0;; ++it) {
     tangent.begin();
     kfc_dxc.setZero();
@@ -163,17 +165,35 @@ NewtonReport Newton::run(model::NodalState& state, double lambda,
     // left is the floating-point noise of the internal forces (e.g. EA * 1e-16), which
     // may exceed a tight tolerance when the applied load is small.
     const bool roundoff = it > 0 && last_increment <= 1e-14;
+    // The residual's round-off floor can sit just above a tight tolerance (stiff penalty
+    // links next to slender beams; its norm grows with the model: 5e-10 for 100 fibres,
+    // 1.4e-8 for 1,000 and 6e-8 for 10,000, with increments of 1e-12 to 1e-10 L): two
+    // iterations in a row that no longer halve a residual within 100x the tolerance, with
+    // increments below 100x the increment tolerance, are that floor, not divergence.
+    const bool stalled = it > 2 && rnorm > opt_.residual_tolerance &&
+                         rnorm <= 100 * opt_.residual_tolerance &&
+                         rnorm > 0.5 * previous_rnorm[0] &&
+                         previous_rnorm[0] > 0.5 * previous_rnorm[1] &&
+                         last_increment <= 100 * opt_.increment_tolerance &&
+                         previous_increment <= 100 * opt_.increment_tolerance;
     const bool small_residual =
-        rnorm <= opt_.residual_tolerance || r_free.norm() == 0.0 || roundoff;
-    if (!impose && small_residual && (it == 0 || last_increment <= opt_.increment_tolerance)) {
+        rnorm <= opt_.residual_tolerance || r_free.norm() == 0.0 || roundoff || stalled;
+    if (!impose && small_residual &&
+        (it == 0 || last_increment <= opt_.increment_tolerance || stalled)) {
       if (roundoff && rnorm > opt_.residual_tolerance) {
         log_ << "    (residual at round-off level: increment below 1e-14)\n";
+      } else if (stalled) {
+        log_ << "    (residual at its round-off floor: the last two iterations no longer "
+                "reduce it)\n";
       }
       rep.outcome = Outcome::Converged;
       rep.iterations = it;
       return rep;
     }
     if (first_norm < 0) first_norm = rnorm;
+    previous_rnorm[1] = previous_rnorm[0];
+    previous_rnorm[0] = rnorm;
+    previous_increment = last_increment;
     if (it >= opt_.max_iterations) {
       rep.reason = "no convergence in " + std::to_string(opt_.max_iterations) + " iterations";
       return rep;
