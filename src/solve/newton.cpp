@@ -161,6 +161,7 @@ NewtonReport Newton::run(model::NodalState& state, double lambda,
     log_ << "    iter " << it << "  |R|/ref = " << format("%.3e", rnorm);
     if (it > 0) log_ << "  |dx|/L = " << format("%.3e", last_increment);
     log_ << "\n";
+    log_.flush();  // a long run redirected to a file shows its progress as it goes
     // An increment at round-off level cannot change the state any more: the residual
     // left is the floating-point noise of the internal forces (e.g. EA * 1e-16), which
     // may exceed a tight tolerance when the applied load is small.
