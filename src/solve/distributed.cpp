@@ -145,8 +145,10 @@ class DistributedSolver final : public LinearSolver {
     } catch (const std::exception& e) {  // configure_ksp: PETSc's message
       error_ = e.what();
     }
-    const std::string why =
-        first_message(ok ? "" : error_.empty() ? "PETSc setup failed on rank " + std::to_string(world().rank) : error_);
+    const std::string mine = ok                ? std::string()
+                             : error_.empty() ? "PETSc setup failed on rank " + std::to_string(world().rank)
+                                              : error_;
+    const std::string why = first_message(mine);
     if (!why.empty()) return fail(why);
     return succeed();
   }
@@ -155,8 +157,10 @@ class DistributedSolver final : public LinearSolver {
     auto* self = const_cast<DistributedSolver*>(this);
     error_.clear();
     const bool ok = self->solve_into(rhs, x);
-    const std::string reason =
-        first_message(ok ? "" : error_.empty() ? "PETSc solve failed on rank " + std::to_string(world().rank) : error_);
+    const std::string mine = ok                ? std::string()
+                             : error_.empty() ? "PETSc solve failed on rank " + std::to_string(world().rank)
+                                              : error_;
+    const std::string reason = first_message(mine);
     if (!reason.empty()) {
       fail(reason);
       if (why) *why = error_;
