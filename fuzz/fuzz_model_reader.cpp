@@ -9,6 +9,7 @@
 #include <string>
 
 #include "app/run_command.hpp"
+#include "app/work_estimate.hpp"
 #include "io/model_reader.hpp"
 #include "model/beam_model.hpp"
 

@@ -53,14 +53,6 @@ RunOutcome run_model_definition(const model::ModelDefinition& def, const std::st
                                 std::ostream& log, std::ostream* progress,
                                 const RunControl& control = {});
 
-// Memory a solve of `def` needs, estimated from the definition alone (nothing allocated):
-// bytes of model, assembly buffers, tangent and sparse LU. Used to fail early.
-struct MemoryEstimate {
-  double nodes = 0, dofs = 0, elements = 0, tangent_nonzeros = 0, lu_nonzeros = 0;
-  double bytes = 0;
-};
-MemoryEstimate estimate_memory(const model::ModelDefinition& def);
-
 // The command: reads options.model_file, runs, prints the log and a summary to `out`,
 // errors to `err`. Returns the exit status.
 int run_model(const RunOptions& options, std::ostream& out, std::ostream& err);

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "app/run_command.hpp"
+#include "app/work_estimate.hpp"
 
 using namespace sectio;
 
