@@ -4,7 +4,7 @@
 #include <ostream>
 #include <stdexcept>
 
-#include "io/result_writer.hpp"
+#include "io/safe_file.hpp"
 
 namespace sectio::app {
 
@@ -109,13 +109,16 @@ int run_generate_network(GenerateOptions o, std::ostream& out, std::ostream& err
   }
   std::ostream& summary = o.out.empty() ? err : out;
   if (o.out.empty()) {
-    out << text;
-    out.flush();
+    // A full disk or a closed pipe at standard output is an output failure, not success.
+    if (!(out << text).flush()) {
+      err << "sectio generate network: cannot write the model to standard output\n";
+      return 4;
+    }
   } else {
     try {
       io::write_file_atomically(o.out, text);
-    } catch (const std::exception& e) {
-      err << "sectio generate network: cannot write " << o.out << ": " << e.what() << "\n";
+    } catch (const std::exception& e) {  // io::OutputError: names the file and the reason
+      err << "sectio generate network: " << e.what() << "\n";
       return 4;
     }
   }

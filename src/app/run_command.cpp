@@ -16,6 +16,7 @@
 #include "app/work_estimate.hpp"
 #include "io/model_reader.hpp"
 #include "io/result_writer.hpp"
+#include "io/safe_file.hpp"
 #include "solve/distributed.hpp"
 #include "solve/dynamic_solver.hpp"
 #include "solve/static_solver.hpp"
@@ -360,6 +361,18 @@ int run_model(const RunOptions& options, std::ostream& out, std::ostream& err) {
   if (dir.empty()) {
     dir = "results/" + std::filesystem::path(options.model_file).stem().string();
   }
+  // An output never replaces an input (the model file or a table file it reads).
+  {
+    std::vector<std::string> inputs{options.model_file};
+    for (const model::InteractionDefinition& i : def.interactions)
+      if (i.ssip.kind == potential::SsipDefinition::Kind::Table)
+        inputs.push_back(i.ssip.table_file);
+    if (const auto [in, o] = io::input_overwritten_by_run(dir, inputs); !in.empty()) {
+      err << "error: input " << in << " is the output " << o << " of this run (--out " << dir
+          << "): the results would replace it; choose another --out\n";
+      return kBadInput;
+    }
+  }
   NullBuffer null_buffer;
   std::ostream null_stream(&null_buffer);
   // A distributed run: every rank solves the same steps; rank 0 alone logs and writes.
@@ -367,6 +380,15 @@ int run_model(const RunOptions& options, std::ostream& out, std::ostream& err) {
   if (world.rank != 0) {
     RunControl quiet_control = control;
     return run_model_definition(def, "", null_stream, nullptr, quiet_control).status;
+  }
+  // One run per output folder, refused before any solve; held until the results are written.
+  std::unique_ptr<io::OutputLock> lock;
+  try {
+    std::filesystem::create_directories(dir);
+    lock = std::make_unique<io::OutputLock>(dir, "sectio run " + options.model_file);
+  } catch (const std::exception& e) {
+    err << "error: " << e.what() << "\n";
+    return kOutputFailed;
   }
   std::ostream& log = options.quiet ? null_stream : out;
   out << "sectio run: " << (def.title.empty() ? options.model_file : def.title) << "\n";

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "io/safe_file.hpp"
 #include "io/ssip_input.hpp"
 #include "potential/graded_molecular_law.hpp"
 #include "potential/molecular_law.hpp"
@@ -61,6 +62,12 @@ nlohmann::json evaluate_section_file(const std::string& file, bool hessian,
 
 nlohmann::json evaluate_section_text(const std::string& text, const std::string& file, bool hessian,
                                      const std::string& table_out) {
+  // --table onto the section file itself: refused before anything is evaluated or written.
+  if (!table_out.empty() && io::same_file(table_out, file))
+    throw SectionInputError(file, -1, "",
+                            "--table " + table_out + " is the section file " + file +
+                                " itself: writing the table would replace it; choose another "
+                                "table file");
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -83,6 +90,12 @@ nlohmann::json evaluate_section_text(const std::string& text, const std::string&
         r.raw("ssip"), "ssip", std::filesystem::path(file).parent_path().string());
     choice.potential = phi;
     choice.resolution = order;
+    if (!table_out.empty() && choice.kind == potential::SsipDefinition::Kind::Table &&
+        io::same_file(table_out, choice.table_file))
+      throw SectionInputError(file, -1, "",
+                              "--table " + table_out + " is the table file " +
+                                  choice.table_file + " this section file reads (ssip.file): "
+                                  "writing the table would replace it; choose another file");
     // Line of the `ssip` key, where a wrong combination of law and sections is reported.
     const int ssip_line =
         r.has("ssip") ? (io::line_of(r.raw("ssip")) ? io::line_of(r.raw("ssip")) : r.line()) : 0;
@@ -174,7 +187,7 @@ nlohmann::json evaluate_section_text(const std::string& text, const std::string&
       potential::TableOptions opt;
       opt.order = order;
       const potential::TabulatedLaw table = potential::TabulatedLaw::build(s1, s2, phi, opt);
-      table.save(table_out);
+      io::write_file_atomically(table_out, table.to_json_text());
       const potential::LawValue tv = table.evaluate(p.q.R21, p.q.Psi21, false);
       j["table"] = {{"file", table_out}, {"pi", tv.pi}, {"points", table.sample_count()}};
     }
@@ -192,10 +205,18 @@ int run_section_command(const std::string& file, bool hessian, const std::string
                         std::ostream& out, std::ostream& err) {
   try {
     out << evaluate_section_file(file, hessian, table_out).dump(2) << '\n';
+    // A full disk or a closed pipe at standard output is an output failure, not success.
+    if (!out.flush()) {
+      err << file << ": cannot write the result to standard output\n";
+      return 4;
+    }
     return 0;
   } catch (const SectionInputError& e) {
     err << e.what() << '\n';
     return 2;
+  } catch (const io::OutputError& e) {  // --table could not be written (nothing left behind)
+    err << file << ": " << e.what() << '\n';
+    return 4;
   }
 }
 

@@ -38,7 +38,9 @@ nlohmann::json evaluate_section_text(const std::string& text, const std::string&
 nlohmann::json evaluate_section_file(const std::string& file, bool hessian,
                                      const std::string& table_out);
 
-// Returns 0 on success, 2 on an input error (message "FILE:LINE: key: what" on err).
+// Returns 0 on success, 2 on an input error (message "FILE:LINE: key: what" on err; also
+// --table naming the section file or a table file it reads), 4 if the --table file or
+// standard output cannot be written (io::OutputError; no partial table is left).
 int run_section_command(const std::string& file, bool hessian, const std::string& table_out,
                         std::ostream& out, std::ostream& err);
 

@@ -1,7 +1,5 @@
 #include "io/result_writer.hpp"
 
-#include <unistd.h>
-
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -19,28 +17,6 @@ namespace sectio::io {
 namespace fs = std::filesystem;
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
-
-void write_file_atomically(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp";
-  auto fail = [&](const std::string& what) {
-    const std::string err = std::strerror(errno);
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw std::runtime_error("cannot write " + path + ": " + what + " (" + err + ")");
-  };
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) fail("open " + tmp);
-  const bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size() &&
-                  std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
-  if (std::fclose(f) != 0 || !ok) fail("write " + tmp);
-  // rename(2) replaces the target in one step: a reader sees the old or the new file
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    errno = ec.value();
-    fail("rename " + tmp);
-  }
-}
 
 namespace {
 

@@ -1,19 +1,17 @@
 #pragma once
 // Result writers: result.json (run history and final state) and a ParaView series
-// (.pvd + .vtu per step). Every file is written atomically: the text goes to
-// `name.tmp` in the same directory, is flushed and synced, and is then renamed over
-// `name`, so an interrupted run never leaves a half-written file behind.
+// (.pvd + .vtu per step). Every file is written with io::write_file_atomically
+// (io/safe_file.hpp: a unique temporary in the same folder, every write checked, synced,
+// renamed over the name), so an interrupted run never leaves a half-written file behind.
 // Layouts are documented in docs/results.md.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "io/safe_file.hpp"
 #include "model/run_result.hpp"
 
 namespace sectio::io {
-
-// Writes `content` to `path` atomically (see above). Throws std::runtime_error.
-void write_file_atomically(const std::string& path, const std::string& content);
 
 // The JSON document written by write_result_json.
 nlohmann::json result_to_json(const model::RunResult& result);

@@ -272,7 +272,7 @@ LawValue TabulatedLaw::evaluate(const Vec3& R21, const Vec3& Psi21, bool want_he
 
 double TabulatedLaw::cutoff() const { return std::exp(hi_[0]); }
 
-void TabulatedLaw::save(const std::string& path) const {
+std::string TabulatedLaw::to_json_text() const {
   nlohmann::json j;
   j["format"] = "sectio-ssip-table-1";
   j["coordinates"] = {"ln d", "theta1 = acos(n1.R/d)", "theta2 = acos(n2.R/d)", "w = cos(dihedral)"};
@@ -281,9 +281,7 @@ void TabulatedLaw::save(const std::string& path) const {
   j["n"] = n_;
   j["power"] = power_;
   j["values"] = values_;  // node values of pi d^power, row-major (t, a, b, w)
-  std::ofstream f(path);
-  if (!f) throw std::invalid_argument("cannot write table file " + path);
-  f << j.dump() << '\n';
+  return j.dump() + '\n';
 }
 
 TabulatedLaw TabulatedLaw::load(const std::string& path) {

@@ -44,8 +44,10 @@ class TabulatedLaw : public SsipLaw {
   // Throws std::invalid_argument unless both sections are homogeneous circles (or annuli).
   static TabulatedLaw build(const section::CrossSection& s1, const section::CrossSection& s2,
                             const MoleculePotential& phi, const TableOptions& options);
-  static TabulatedLaw load(const std::string& path);  // JSON written by save
-  void save(const std::string& path) const;
+  static TabulatedLaw load(const std::string& path);  // JSON text of to_json_text
+  // The table file's text (JSON, one line). This layer writes no files: the caller saves
+  // it with io::write_file_atomically (io/safe_file.hpp), as `sectio section --table` does.
+  std::string to_json_text() const;
 
   std::string name() const override { return "tabulated"; }
   LawValue evaluate(const Vec3& R21, const Vec3& Psi21, bool want_hessian) const override;

@@ -9,11 +9,13 @@
 #include <numbers>
 
 #include "io/model_reader.hpp"
+#include "io/safe_file.hpp"
 #include "potential/tabulated_law.hpp"
 
 using sectio::io::InputError;
 using sectio::io::read_model_file;
 using sectio::io::read_model_string;
+namespace io = sectio::io;
 namespace model = sectio::model;
 namespace potential = sectio::potential;
 namespace section = sectio::section;
@@ -324,7 +326,8 @@ TEST(ModelReaderInteractions, TableFileIsTakenFromTheModelFolderAndChecked) {
   o.n_d = o.n_a = o.n_b = o.n_w = 4;
   o.order = 2;
   const auto phi = potential::MoleculePotential::power(-1, 6);
-  potential::TabulatedLaw::build(s1, s2, phi, o).save((dir / "vdw_table.json").string());
+  io::write_file_atomically((dir / "vdw_table.json").string(),
+                            potential::TabulatedLaw::build(s1, s2, phi, o).to_json_text());
   const std::string file = (dir / "model.yaml").string();
   std::ofstream(file) << kBeams
                       << "interactions:\n  - between: [fiberA, fiberB]\n"

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <numbers>
 
+#include "io/safe_file.hpp"
 #include "potential/law_checks.hpp"
 #include "potential/molecular_law.hpp"
 #include "potential/tabulated_law.hpp"
@@ -103,7 +104,7 @@ TEST(TabulatedLaw, FitErrorFallsWithGridAndDerivativesAreExact) {
   EXPECT_NEAR(y[1], std::numbers::pi / 2, 1e-15);
   // save / load round trip
   const std::string path = (std::filesystem::temp_directory_path() / "sectio_table.json").string();
-  fine.save(path);
+  io::write_file_atomically(path, fine.to_json_text());
   const TabulatedLaw back = TabulatedLaw::load(path);
   for (const auto& [R, Psi] : samples(5, 1.2, 5.0)) {
     const LawValue a = fine.evaluate(R, Psi, true), b = back.evaluate(R, Psi, true);
