@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 #include <optional>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "so3/so3.hpp"
@@ -266,6 +268,69 @@ int DynamicModel::num_points() const {
   int n = 0;
   for (const auto& e : elements_) n += e.num_points();
   return n;
+}
+
+std::vector<double> DynamicModel::history_values() const {
+  std::vector<double> v;
+  v.reserve(std::size_t(num_points()) * kValuesPerPoint);
+  for (const auto& e : elements_)
+    for (const SectionMotion& m : e.history()) {
+      const Vec3* vectors[] = {&m.x, &m.v, &m.a, &m.a_alg, &m.W, &m.A, &m.A_alg};
+      for (const Vec3* p : vectors) v.insert(v.end(), p->data(), p->data() + 3);
+      v.insert(v.end(), m.triad.data(), m.triad.data() + 9);
+    }
+  return v;
+}
+
+std::string DynamicModel::generator_state() const {
+  std::ostringstream o;
+  o << rng_;
+  return o.str();
+}
+
+void DynamicModel::restore(const std::vector<double>& values, const std::string& generator) {
+  const std::size_t need = std::size_t(num_points()) * kValuesPerPoint;
+  if (values.size() != need)
+    throw std::invalid_argument("the saved history has " + std::to_string(values.size()) +
+                                " values, the model's " + std::to_string(num_points()) +
+                                " inertia points need " + std::to_string(need));
+  for (double x : values)
+    if (!std::isfinite(x)) throw std::invalid_argument("the saved history holds a non-finite value");
+  std::istringstream in(generator);
+  std::mt19937_64 rng;
+  in >> rng;
+  if (in.fail()) throw std::invalid_argument("the saved state of the random generator is unreadable");
+  rng_ = rng;
+  const double* p = values.data();
+  for (auto& e : elements_)
+    for (SectionMotion& m : e.history()) {
+      Vec3* vectors[] = {&m.x, &m.v, &m.a, &m.a_alg, &m.W, &m.A, &m.A_alg};
+      for (Vec3* q : vectors) {
+        *q = Eigen::Map<const Vec3>(p);
+        p += 3;
+      }
+      m.triad = Eigen::Map<const Mat3>(p);
+      p += 9;
+    }
+}
+
+double DynamicModel::history_mismatch(const model::NodalState& state) const {
+  std::vector<Vec3> x;
+  std::vector<Mat3> R;
+  double worst = 0;
+  const double L = model_.characteristic_length();
+  for (std::size_t e = 0; e < elements_.size(); ++e) {
+    element_state(static_cast<int>(e), state, x, R);
+    const ElementDynamics& d = elements_[e];
+    for (int i = 0; i < d.num_points(); ++i) {
+      Vec3 p;
+      Mat3 t;
+      model_.elements()[e].element.interpolate(x, R, d.xi(i), p, t);
+      const SectionMotion& m = d.history()[std::size_t(i)];
+      worst = std::max({worst, (p - m.x).norm() / L, (t - m.triad).norm()});
+    }
+  }
+  return worst;
 }
 
 }  // namespace sectio::dynamics

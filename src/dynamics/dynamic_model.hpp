@@ -5,6 +5,7 @@
 // unchanged.
 #include <Eigen/Core>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "dynamics/element_dynamics.hpp"
@@ -61,6 +62,20 @@ class DynamicModel {
   Eigen::Vector3d angular_momentum() const;
 
   int num_points() const;  // inertia/drag integration points of all elements
+
+  // The history of every integration point (position, triad, velocities, accelerations and
+  // their algorithmic parts: kValuesPerPoint doubles each, element by element) and the
+  // state of the stochastic generator: what a restart needs to repeat the run bit for bit.
+  static constexpr int kValuesPerPoint = 30;
+  std::vector<double> history_values() const;
+  std::string generator_state() const;
+  // Restores both; throws std::invalid_argument for a wrong count, non-finite values or an
+  // unreadable generator state.
+  void restore(const std::vector<double>& values, const std::string& generator);
+  // The largest distance, over the integration points, between the stored position and the
+  // one interpolated from `state` (relative to the characteristic length), and the largest
+  // angle between the triads: zero for a history that belongs to the state.
+  double history_mismatch(const model::NodalState& state) const;
 
  private:
   void element_state(int e, const model::NodalState& s, std::vector<Vec3>& x,

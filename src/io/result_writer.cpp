@@ -84,7 +84,70 @@ model::StepRecord step_from_json(const nlohmann::json& s) {
                                vec_of(c.at("moment")), vec6_of(c.at("gap")),
                                vec_of(c.at("position_a")), vec_of(c.at("position_b")),
                                c.at("energy").get<double>()});
+  if (s.contains("dynamics")) {  // (a dynamic run's restart)
+    const nlohmann::json& j = s.at("dynamics");
+    model::DynamicStep d;
+    d.time = j.at("time").get<double>();
+    d.step = j.at("step").get<double>();
+    d.kinetic_energy = j.at("kinetic_energy").get<double>();
+    d.internal_energy = j.at("internal_energy").get<double>();
+    d.external_work = j.at("external_work").get<double>();
+    d.linear_momentum = vec_of(j.at("linear_momentum"));
+    d.angular_momentum = vec_of(j.at("angular_momentum"));
+    d.error_indicator = j.at("error_indicator").get<double>();
+    d.rejected = j.at("rejected").get<int>();
+    for (const auto& u : j.at("tracked")) d.tracked.push_back(vec_of(u));
+    rec.dynamics = d;
+  }
   return rec;
+}
+
+nlohmann::json step_to_json(const model::StepRecord& s) {
+  using nlohmann::json;
+  json st = {{"step", s.step},
+             {"load_factor", s.load_factor},
+             {"iterations", s.iterations},
+             {"residual_norms", s.residual_norms},
+             {"increment_norms", s.increment_norms},
+             {"energy", s.energy},
+             {"seconds", s.seconds},
+             {"reactions", reactions_json(s.reactions)}};
+  if (!s.phase.empty()) st["phase"] = s.phase;
+  if (!s.method.empty()) st["method"] = s.method;
+  if (s.control) st["control"] = *s.control;
+  if (!s.interactions.empty()) {
+    json a = json::array();
+    for (const auto& i : s.interactions)
+      a.push_back({{"name", i.name},
+                   {"energy", i.energy},
+                   {"element_pairs", i.element_pairs},
+                   {"section_pairs", i.section_pairs}});
+    st["interactions"] = a;
+  }
+  if (!s.couplings.empty()) {
+    json a = json::array();
+    for (const auto& c : s.couplings)
+      a.push_back(
+          coupling_json(c.name, c.force, c.moment, c.gap, c.position_a, c.position_b, c.energy));
+    st["couplings"] = a;
+  }
+  if (s.dynamics) {
+    const model::DynamicStep& d = *s.dynamics;
+    json tracked = json::array();
+    for (const auto& u : d.tracked) tracked.push_back(vec(u));
+    st["dynamics"] = {{"time", d.time},
+                      {"step", d.step},
+                      {"kinetic_energy", d.kinetic_energy},
+                      {"internal_energy", d.internal_energy},
+                      {"external_work", d.external_work},
+                      {"total_energy", d.total_energy()},
+                      {"linear_momentum", vec(d.linear_momentum)},
+                      {"angular_momentum", vec(d.angular_momentum)},
+                      {"error_indicator", d.error_indicator},
+                      {"rejected", d.rejected},
+                      {"tracked", tracked}};
+  }
+  return st;
 }
 
 nlohmann::json result_to_json(const model::RunResult& r) {
@@ -96,52 +159,7 @@ nlohmann::json result_to_json(const model::RunResult& r) {
   j["status"] = r.status;
   j["message"] = r.message;
   json steps = json::array();
-  for (const auto& s : r.steps) {
-    json st = {{"step", s.step},
-               {"load_factor", s.load_factor},
-               {"iterations", s.iterations},
-               {"residual_norms", s.residual_norms},
-               {"increment_norms", s.increment_norms},
-               {"energy", s.energy},
-               {"seconds", s.seconds},
-               {"reactions", reactions_json(s.reactions)}};
-    if (!s.phase.empty()) st["phase"] = s.phase;
-    if (!s.method.empty()) st["method"] = s.method;
-    if (s.control) st["control"] = *s.control;
-    if (!s.interactions.empty()) {
-      json a = json::array();
-      for (const auto& i : s.interactions)
-        a.push_back({{"name", i.name},
-                     {"energy", i.energy},
-                     {"element_pairs", i.element_pairs},
-                     {"section_pairs", i.section_pairs}});
-      st["interactions"] = a;
-    }
-    if (!s.couplings.empty()) {
-      json a = json::array();
-      for (const auto& c : s.couplings)
-        a.push_back(
-            coupling_json(c.name, c.force, c.moment, c.gap, c.position_a, c.position_b, c.energy));
-      st["couplings"] = a;
-    }
-    if (s.dynamics) {
-      const model::DynamicStep& d = *s.dynamics;
-      json tracked = json::array();
-      for (const auto& u : d.tracked) tracked.push_back(vec(u));
-      st["dynamics"] = {{"time", d.time},
-                        {"step", d.step},
-                        {"kinetic_energy", d.kinetic_energy},
-                        {"internal_energy", d.internal_energy},
-                        {"external_work", d.external_work},
-                        {"total_energy", d.total_energy()},
-                        {"linear_momentum", vec(d.linear_momentum)},
-                        {"angular_momentum", vec(d.angular_momentum)},
-                        {"error_indicator", d.error_indicator},
-                        {"rejected", d.rejected},
-                        {"tracked", tracked}};
-    }
-    steps.push_back(st);
-  }
+  for (const auto& s : r.steps) steps.push_back(step_to_json(s));
   j["steps"] = steps;
   if (!r.tracked_labels.empty()) j["tracked"] = r.tracked_labels;
   json beams = json::array();

@@ -19,6 +19,8 @@ void write_result_json(const std::string& path, const model::RunResult& result);
 // history.csv of a dynamic run: one row per step (time, step, energies, momenta, tracked
 // displacements), header line first.
 std::string history_csv(const model::RunResult& result);
+// One entry of result.json's "steps" (also a line of the checkpoint's steps.jsonl).
+nlohmann::json step_to_json(const model::StepRecord& step);
 // One entry of result.json's "steps" read back (restart). Keys added later (reactions,
 // interactions, couplings) are optional. Throws nlohmann::json / std::runtime_error.
 model::StepRecord step_from_json(const nlohmann::json& step);

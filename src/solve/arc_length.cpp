@@ -1,5 +1,7 @@
 #include "solve/arc_length.hpp"
 
+#include "solve/stop.hpp"
+
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <chrono>
@@ -230,10 +232,9 @@ std::string follow_path(const model::BeamModel& model, const ArcLengthOptions& o
     return lambda >= end - 1e-12;
   };
   while (!reached_end()) {
-    if (opt.stop_after_steps > 0 && at.step >= opt.stop_after_steps) {
-      message = "stopped after step " + std::to_string(at.step) +
-                " (--stop-after-steps) at load factor " + format("%.6g", lambda) + where +
-                "; continue with --restart";
+    message = stop_between_steps(at.step, opt.stop_after_steps,
+                                 " at load factor " + format("%.6g", lambda) + where);
+    if (!message.empty()) {
       log << message << "\n";
       at.step_size = ds;
       return "interrupted";
@@ -255,7 +256,7 @@ std::string follow_path(const model::BeamModel& model, const ArcLengthOptions& o
     bool fixed = false;    // landing on the final load factor with lambda held
     bool landing = false;  // landing on control_until
     int it = 0;
-    bool converged = false;
+    bool converged = false, interrupted = false;
     PathSystem::Evaluation e;
     std::vector<double> rnorms, inorms;
     double target_control = 0;  // displacement control: the step's increment of the dof
@@ -303,6 +304,10 @@ std::string follow_path(const model::BeamModel& model, const ArcLengthOptions& o
       double last_inc = std::numeric_limits<double>::infinity(), first = -1;
       double norms[3] = {0, 0, 0}, incs[2] = {last_inc, last_inc};
       for (it = 0; reason.empty(); ++it) {
+        if (stop_requested()) {
+          interrupted = true;  // the step is given up; the loop stops above
+          break;
+        }
         e = sys.evaluate(trial, lambda + Dl);
         if (!e.ok) {
           reason = e.reason + " at iteration " + std::to_string(it);
@@ -426,8 +431,11 @@ std::string follow_path(const model::BeamModel& model, const ArcLengthOptions& o
       cutbacks = 0;
       const double grow = std::min(2.0, std::sqrt(double(opt.target_iterations) / std::max(1, it)));
       ds = std::clamp(ds * grow, opt.min_arc_ratio * ds0, opt.max_arc_ratio * ds0);
+      at.step_size = ds;
+      recorder.checkpoint(at);
       continue;
     }
+    if (interrupted) continue;
     log << "  step failed at load factor " << format("%.6g", lambda + Dl) << ": " << reason << "\n";
     ++cutbacks;
     ds *= 0.5;

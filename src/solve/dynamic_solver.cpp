@@ -144,7 +144,8 @@ void initial_accelerations(const model::BeamModel& model, dynamics::DynamicModel
 
 DynamicSolution solve_dynamic(const model::BeamModel& model, dynamics::DynamicModel& dyn,
                               const DynamicSolverOptions& opt, std::ostream& log,
-                              const StepObserver& on_step) {
+                              const StepObserver& on_step, const DynamicRestartPoint* start,
+                              const DynamicCheckpointObserver& on_checkpoint) {
   opt.validate();
   DynamicSolution sol;
   sol.state = model.reference_state();
@@ -153,9 +154,35 @@ DynamicSolution solve_dynamic(const model::BeamModel& model, dynamics::DynamicMo
   Newton newton(model, opt.newton, log);
 
   double t = 0, h = opt.time_step, lambda = opt.load_factor(0), work = 0;
-  if (!dyn.overdamped())
-    initial_accelerations(model, dyn, sol.state, lambda, opt.newton.linear_solver, log);
   int step_number = 0, rejected = 0;
+  if (start) {
+    // A restart: the state, time, step size, work and the inertia points' history of the
+    // step it was saved after (the history checked against the state: a file edited by
+    // hand, or from another model, is refused).
+    if (start->state.x.size() != sol.state.x.size() ||
+        start->state.lambda.size() != model.num_multipliers())
+      throw std::invalid_argument("restart: the saved state does not fit the model (" +
+                                  std::to_string(start->state.x.size()) + " nodes, " +
+                                  std::to_string(sol.state.x.size()) + " in the model)");
+    if (!(start->time >= 0 && start->time <= opt.end_time * (1 + 1e-12)) || start->step < 0 ||
+        !(start->step_size > 0 && std::isfinite(start->step_size)) ||
+        !std::isfinite(start->external_work))
+      throw std::invalid_argument("restart: time must be in [0, end_time] and the step size positive");
+    dyn.restore(start->history, start->generator);
+    if (const double m = dyn.history_mismatch(start->state); !(m <= 1e-9))
+      throw std::invalid_argument("restart: the inertia points' history does not belong to the saved "
+                                  "state (mismatch " + format("%.3g", m) +
+                                  "): the restart block was edited or comes from another model");
+    sol.state = start->state;
+    sol.result.steps = start->steps;
+    t = start->time;
+    h = start->step_size;
+    work = start->external_work;
+    step_number = start->step;
+    lambda = opt.load_factor(t);
+  } else if (!dyn.overdamped()) {
+    initial_accelerations(model, dyn, sol.state, lambda, opt.newton.linear_solver, log);
+  }
   // Cut-backs and the records of converged steps: the stepping core of the static solvers
   // (solve/stepping.hpp); the growth of the step is the integrator's own.
   StepControl control(h, opt.adaptive ? opt.largest_step() : opt.time_step, opt.smallest_step(),
@@ -195,14 +222,27 @@ DynamicSolution solve_dynamic(const model::BeamModel& model, dynamics::DynamicMo
     rec.dynamics = d;
     recorder.converged(std::move(rec), sol.state, rep ? &rep->residual : nullptr, nullptr);
   };
-  record(nullptr, 0, 0, 0);
+  if (!start) record(nullptr, 0, 0, 0);
+  auto checkpoint = [&] {
+    if (!on_checkpoint) return;
+    DynamicRestartPoint p;
+    p.state = sol.state;
+    p.step = step_number;
+    p.time = t;
+    p.step_size = h;
+    p.external_work = work;
+    p.history = dyn.history_values();
+    p.generator = dyn.generator_state();
+    on_checkpoint(p);
+  };
 
   const double end = opt.end_time;
   while (t < end * (1 - 1e-12)) {
-    if (opt.stop_after_steps > 0 && step_number >= opt.stop_after_steps) {
+    if (std::string stop = stop_between_steps(step_number, opt.stop_after_steps,
+                                              " at time " + format("%.6g", t));
+        !stop.empty()) {
       sol.result.status = "interrupted";
-      sol.result.message = "stopped after step " + std::to_string(step_number) +
-                           " (--stop-after-steps) at time " + format("%.6g", t);
+      sol.result.message = std::move(stop);
       log << sol.result.message << "\n";
       break;
     }
@@ -257,8 +297,10 @@ DynamicSolution solve_dynamic(const model::BeamModel& model, dynamics::DynamicMo
         control.succeeded(2);  // recover the nominal step after a cut-back
       }
       h = control.size();
+      checkpoint();
       continue;
     }
+    if (rep.outcome == Outcome::Interrupted) continue;  // the step is given up; stop above
     log << "  failed: " << rep.reason << "\n";
     control.set_size(h_try);
     const bool again = control.cut_back();
@@ -275,7 +317,19 @@ DynamicSolution solve_dynamic(const model::BeamModel& model, dynamics::DynamicMo
     log << "  cutting the time step back to " << format("%.3g", h) << "\n";
   }
   sol.time = t;
+  if (start && step_number == start->step) {
+    // Nothing was left to do: the reactions of the saved state.
+    Eigen::VectorXd f;
+    model.assemble_internal(sol.state, f, nullptr);
+    last_residual = f - lambda * model.external_load();
+  }
   recorder.finish(sol.state, last_residual, nullptr);
+  sol.next.step = step_number;
+  sol.next.time = t;
+  sol.next.step_size = h;
+  sol.next.external_work = work;
+  sol.next.history = dyn.history_values();
+  sol.next.generator = dyn.generator_state();
   if (sol.result.status == "converged")
     sol.result.message = "reached time " + format("%.6g", t) + " in " +
                          std::to_string(step_number) + " steps";

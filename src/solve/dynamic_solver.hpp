@@ -5,7 +5,9 @@
 // from Newton's effort and the local error indicator. Loads and prescribed motions follow
 // the load curve lambda(t). Never throws for a failing Newton: the status is "failed" and
 // the state is the last converged one.
+#include <functional>
 #include <iosfwd>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -39,14 +41,32 @@ struct DynamicSolverOptions {
   static DynamicSolverOptions from(const model::ModelDefinition& d, const model::BeamModel& m);
 };
 
+// Where a dynamic run continues (sectio run --restart) or stands after a converged step:
+// the state, the time, the number of steps, the step the next one tries, the external work
+// so far, the history of the inertia points and the random generator
+// (dynamics::DynamicModel::history_values, generator_state), and the step records (empty
+// in the checkpoint observer's copy: the records go to the StepObserver).
+struct DynamicRestartPoint {
+  model::NodalState state;
+  int step = 0;
+  double time = 0, step_size = 0, external_work = 0;
+  std::vector<double> history;
+  std::string generator;
+  std::vector<model::StepRecord> steps;
+};
+using DynamicCheckpointObserver = std::function<void(const DynamicRestartPoint&)>;
+
 struct DynamicSolution {
   model::RunResult result;  // history (step 0 = initial state), status, message, reactions
   model::NodalState state;  // last converged state
   double time = 0;          // reached time
+  DynamicRestartPoint next; // where a restart continues (state and steps not copied)
 };
 
 DynamicSolution solve_dynamic(const model::BeamModel& model, dynamics::DynamicModel& dynamics,
                               const DynamicSolverOptions& options, std::ostream& log,
-                              const StepObserver& on_step = {});
+                              const StepObserver& on_step = {},
+                              const DynamicRestartPoint* start = nullptr,
+                              const DynamicCheckpointObserver& on_checkpoint = {});
 
 }  // namespace sectio::solve

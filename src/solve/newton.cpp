@@ -1,5 +1,7 @@
 #include "solve/newton.hpp"
 
+#include "solve/stop.hpp"
+
 #include "solve/distributed.hpp"
 #include "solve/stepping.hpp"
 
@@ -108,6 +110,14 @@ NewtonReport Newton::run(model::NodalState& state, const NewtonTarget& target,
   double previous_increment = last_increment;
   double previous_rnorm[2] = {0, 0};  // of the last two iterations
   for (int it = 0;; ++it) {
+    // (Distributed: every rank stops together, or the others would wait in a collective.)
+    std::string stop = stop_requested().value_or("");
+    if (distributed_) stop = mpi::first_message(stop);
+    if (!stop.empty()) {
+      rep.outcome = Outcome::Interrupted;
+      rep.reason = stop;
+      return rep;
+    }
     tangent.begin();
     kfc_dxc.setZero();
     std::string failure;

@@ -20,10 +20,8 @@ namespace sectio::solve {
 // printf-style formatting of one number, for logs and messages.
 std::string format(const char* fmt, double a);
 
-
-
-
-enum class Outcome { Converged, Diverged };
+// Interrupted: a stop was requested (solve/stop.hpp); the step in progress is given up.
+enum class Outcome { Converged, Diverged, Interrupted };
 
 struct NewtonReport {
   Outcome outcome = Outcome::Diverged;

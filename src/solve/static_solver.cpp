@@ -170,10 +170,9 @@ std::string load_stepping(const model::BeamModel& model, const StaticSolverOptio
   StepControl step(at.step_size, nominal, options.min_step, options.max_cutbacks);
   double& lambda = at.load_factor;
   while (lambda < 1.0 - 1e-12) {
-    if (options.stop_after_steps > 0 && at.step >= options.stop_after_steps) {
-      message = "stopped after step " + std::to_string(at.step) +
-                " (--stop-after-steps) at load factor " + format("%.6g", lambda) +
-                phase_text(phase) + "; continue with --restart";
+    message = stop_between_steps(at.step, options.stop_after_steps,
+                                 " at load factor " + format("%.6g", lambda) + phase_text(phase));
+    if (!message.empty()) {
       log << message << "\n";
       at.step_size = step.size();
       return "interrupted";
@@ -212,8 +211,11 @@ std::string load_stepping(const model::BeamModel& model, const StaticSolverOptio
       recorder.converged(std::move(rec), at.state, &last_residual,
                          phase.uniform ? nullptr : &loading.strengths);
       step.succeeded(2);  // recover the nominal step after a cut-back
+      at.step_size = step.size();
+      recorder.checkpoint(at);
       continue;
     }
+    if (rep.outcome == Outcome::Interrupted) continue;  // the step is given up; stop above
     log << "  failed: " << rep.reason << "\n";
     if (!step.cut_back()) {
       message = "Newton failed at load factor " + format("%.6g", target) + phase_text(phase) +
@@ -234,7 +236,7 @@ std::string load_stepping(const model::BeamModel& model, const StaticSolverOptio
 
 StaticSolution solve_static(const model::BeamModel& model, const StaticSolverOptions& options,
                             std::ostream& log, const StepObserver& on_step,
-                            const RestartPoint* start) {
+                            const RestartPoint* start, const CheckpointObserver& on_checkpoint) {
   options.validate();
   const std::vector<PhasePlan> phases = phases_of(model, options);
   StaticSolution sol;
@@ -247,7 +249,20 @@ StaticSolution solve_static(const model::BeamModel& model, const StaticSolverOpt
   Newton newton(model, newton_options, log);
   ArcLengthOptions arc = options.arc_length;
   arc.stop_after_steps = options.stop_after_steps;
-  StepRecorder recorder(model, sol.result, on_step);
+  // The restart point after each step carries the norm the step converged to.
+  double converged_norm = -1;
+  const StepObserver observe = [&](const model::StepRecord& rec, const model::NodalState& s,
+                                   double lf) {
+    converged_norm = rec.residual_norms.empty() ? -1 : rec.residual_norms.back();
+    if (on_step) on_step(rec, s, lf);
+  };
+  const CheckpointObserver checkpoint = [&](const RestartPoint& p) {
+    if (!on_checkpoint) return;
+    RestartPoint q = p;
+    q.residual_norm = converged_norm;
+    on_checkpoint(q);
+  };
+  StepRecorder recorder(model, sol.result, observe, checkpoint);
   RestartPoint at;
   at.state = model.reference_state();
   at.step_size = 1.0 / phases[0].steps;
@@ -283,8 +298,20 @@ StaticSolution solve_static(const model::BeamModel& model, const StaticSolverOpt
     Eigen::VectorXd f_int;
     const model::Loading l = p.at(at.load_factor);
     model.assemble_internal(at.state, f_int, nullptr, p.uniform ? nullptr : &l.strengths);
-    last_residual = f_int - (p.uniform ? Eigen::VectorXd(at.load_factor * model.external_load())
-                                       : model.external_load(l));
+    const Eigen::VectorXd load =
+        p.uniform ? Eigen::VectorXd(at.load_factor * model.external_load()) : model.external_load(l);
+    last_residual = f_int - load;
+    // The saved state must be the equilibrium it was saved as (a hand-edited load factor or
+    // position, or a model changed behind the fingerprint, is refused): its residual within
+    // 10x the one it converged to, or within the tolerance.
+    const double now = residual_norm(model, newton.dof_map(), last_residual, load);
+    const double saved = start->residual_norm >= 0 ? start->residual_norm : options.residual_tolerance;
+    if (!(now <= std::max(10 * saved, options.residual_tolerance)))
+      throw std::invalid_argument(
+          "restart: the saved state is not in equilibrium at its load factor " +
+          format("%.6g", at.load_factor) + phase_text(p) + ": scaled residual " +
+          format("%.3e", now) + ", but the run that saved it converged to " + format("%.3e", saved) +
+          " (was the restart block edited, or the model changed?); run again without --restart");
   }
   std::string status = "converged", message;
   for (std::size_t k = first_phase; k < phases.size() && status == "converged"; ++k) {
@@ -334,6 +361,8 @@ StaticSolution solve_static(const model::BeamModel& model, const StaticSolverOpt
   sol.state = std::move(at.state);
   at.state = {};
   sol.next = std::move(at);
+  sol.next.residual_norm =
+      converged_norm >= 0 ? converged_norm : start ? start->residual_norm : -1;
   return sol;
 }
 

@@ -60,6 +60,7 @@ LinearSolverSettings linear_solver_settings(const model::SolverDefinition& d);
 // With `start`, continues from a restart point instead of the reference state.
 StaticSolution solve_static(const model::BeamModel& model, const StaticSolverOptions& options,
                             std::ostream& log, const StepObserver& on_step = {},
-                            const RestartPoint* start = nullptr);
+                            const RestartPoint* start = nullptr,
+                            const CheckpointObserver& on_checkpoint = {});
 
 }  // namespace sectio::solve

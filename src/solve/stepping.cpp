@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "solve/stop.hpp"
+
 namespace sectio::solve {
 
 model::Loading PhasePlan::at(double t) const {
@@ -45,6 +47,15 @@ void StepRecorder::finish(const model::NodalState& state, const Eigen::VectorXd&
   if (!records_current_) model_.interaction_output(state, interactions_, couplings_, strengths);
   result_.interactions = std::move(interactions_);
   result_.couplings = std::move(couplings_);
+}
+
+std::string stop_between_steps(int step, int stop_after_steps, const std::string& where) {
+  if (const auto stop = stop_requested())
+    return *stop + " after step " + std::to_string(step) + where + "; continue with --restart";
+  if (stop_after_steps > 0 && step >= stop_after_steps)
+    return "stopped after step " + std::to_string(step) + " (--stop-after-steps)" + where +
+           "; continue with --restart";
+  return "";
 }
 
 bool diverging(int iteration, const double norms[3], double start, double growth) {

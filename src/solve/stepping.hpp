@@ -74,6 +74,9 @@ struct RestartPoint {
   Eigen::VectorXd direction;
   double direction_load = 0;
   double control_sign = 0;  // displacement control: +1 or -1 once the first step chose it
+  // The scaled residual norm the saved state converged to (residual_norm; < 0: unknown). A
+  // restart recomputes it and refuses a state that is not in equilibrium (issue 20.5).
+  double residual_norm = -1;
 };
 
 struct StaticSolution {
@@ -87,6 +90,15 @@ struct StaticSolution {
 // Called after every converged step with the step record and the converged state.
 using StepObserver =
     std::function<void(const model::StepRecord&, const model::NodalState&, double load_factor)>;
+// Called after every converged step of a static run, once the next step's size is known,
+// with everything a restart needs (RestartPoint::history left empty: the records went to
+// the StepObserver): sectio run writes its checkpoint from it (issue 20.1).
+using CheckpointObserver = std::function<void(const RestartPoint&)>;
+
+// Between two steps: the message that ends the run "interrupted" if --stop-after-steps is
+// reached or a stop was requested (a signal, an output error: solve/stop.hpp), else empty.
+// `where` completes it, e.g. " at load factor 0.4 (phase 'pull')".
+std::string stop_between_steps(int step, int stop_after_steps, const std::string& where);
 
 // Step size of a stepping loop: halved after a failure (at most max_cutbacks times in a row,
 // never below min_size), then grown by the loop's factor after each success, at most to
@@ -122,8 +134,9 @@ class StepControl {
 // records.
 class StepRecorder {
  public:
-  StepRecorder(const model::BeamModel& model, model::RunResult& result, const StepObserver& on_step)
-      : model_(model), result_(result), on_step_(on_step) {}
+  StepRecorder(const model::BeamModel& model, model::RunResult& result, const StepObserver& on_step,
+               const CheckpointObserver& on_checkpoint = {})
+      : model_(model), result_(result), on_step_(on_step), on_checkpoint_(on_checkpoint) {}
   // `rec` holds the step's number, load factor, iterations, norms, energy and time.
   // Without a residual (the initial state of a dynamic run) the record has no reactions.
   void converged(model::StepRecord rec, const model::NodalState& state,
@@ -133,11 +146,16 @@ class StepRecorder {
               const std::vector<double>* strengths);
   // Forget the kept records (the state changed without a recorded step).
   void invalidate() { records_current_ = false; }
+  // After a converged step, with the next step's size in `at`: the restart point.
+  void checkpoint(const RestartPoint& at) const {
+    if (on_checkpoint_) on_checkpoint_(at);
+  }
 
  private:
   const model::BeamModel& model_;
   model::RunResult& result_;
   const StepObserver& on_step_;
+  CheckpointObserver on_checkpoint_;
   std::vector<model::InteractionRecord> interactions_;
   std::vector<model::CouplingRecord> couplings_;
   bool records_current_ = false;
