@@ -113,7 +113,27 @@ def convergence_order(r):
     return best
 
 
+_CURRENT = ["result.json"]  # the result file being read, for the error line
+
+
 def main(argv=None):
+    """Plots, or one line 'sectio plot: error: ...' naming the file and exit 2 when the
+    result folder holds something that is not a readable sectio result."""
+    try:
+        return plot(argv)
+    except json.JSONDecodeError as e:
+        fail(f"{_CURRENT[0]}: not valid JSON "
+             f"({e.msg} at line {e.lineno} column {e.colno})")
+    except UnicodeDecodeError as e:
+        fail(f"{_CURRENT[0]}: not UTF-8 text ({e.reason} at byte {e.start})")
+    except ET.ParseError as e:
+        fail(f"a VTU file of the result is not valid XML ({e})")
+    except (KeyError, IndexError, TypeError, ValueError, AttributeError, OSError) as e:
+        where = getattr(e, "filename", None) or _CURRENT[0]
+        fail(f"{where}: not a readable sectio result ({type(e).__name__}: {e})")
+
+
+def plot(argv=None):
     ap = argparse.ArgumentParser(prog="sectio plot", description=__doc__.split("\n")[0])
     ap.add_argument("result_dir")
     ap.add_argument("--out", help="output folder (default RESULT_DIR/plots)")
@@ -127,6 +147,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
 
     path = os.path.join(args.result_dir, "result.json")
+    _CURRENT[0] = path
     if not os.path.isfile(path):
         fail(f"no result.json in '{args.result_dir}' (run 'sectio run MODEL --out DIR' first)")
     with open(path) as f:

@@ -1,10 +1,16 @@
 #include "app/generate_command.hpp"
 
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstdlib>
 #include <iostream>
 #include <ostream>
 #include <stdexcept>
 
+#include "io/model_reader.hpp"
 #include "io/safe_file.hpp"
+#include "solve/linear_solver.hpp"
 
 namespace sectio::app {
 
@@ -17,8 +23,21 @@ CLI::App* add_generate_command(CLI::App& app, GenerateOptions& o) {
   net->add_option("--out,-o", o.out, "model file to write (atomically); default: standard output");
   net->add_flag("--quiet,-q", o.quiet, "no summary");
   net->add_option("--fibres,-n", p.fibres, "fibres placed in the box")->capture_default_str();
+  // CLI11 would wrap -1 and 2^64 to 2^64 - 1: the text is checked before it is converted.
   net->add_option("--seed", p.seed, "seed of the random numbers (splitmix64)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& s) -> std::string {
+            const bool digits = !s.empty() && s.size() <= 20 &&
+                                std::all_of(s.begin(), s.end(),
+                                            [](unsigned char c) { return std::isdigit(c); });
+            errno = 0;
+            if (digits) std::strtoull(s.c_str(), nullptr, 10);
+            if (!digits || errno == ERANGE)
+              return "expected an integer in 0..18446744073709551615, got " + s;
+            return "";
+          },
+          "UINT64", "uint64"));
   net->add_option("--box", o.box, "box [0,Lx] x [0,Ly] x [0,Lz]: Lx Ly Lz (default 1 1 0.1)")
       ->expected(3);
   net->add_option("--length", p.fibre_length, "fibre length")->capture_default_str();
@@ -74,7 +93,8 @@ CLI::App* add_generate_command(CLI::App& app, GenerateOptions& o) {
   net->add_option("--residual-tolerance", p.residual_tolerance, "Newton tolerance")
       ->capture_default_str();
   net->add_option("--linear-solver", p.linear_solver,
-                  "solver.linear_solver of the model (default: the model file's default)");
+                  "solver.linear_solver of the model (default: the model file's default)")
+      ->check(CLI::IsMember(solve::linear_solver_names()));
   net->add_flag("--no-vtu", o.no_vtu, "output: {vtu: false}");
   net->add_option("--title", p.title, "model title (default from the parameters)");
   return net;
@@ -105,6 +125,15 @@ int run_generate_network(GenerateOptions o, std::ostream& out, std::ostream& err
     return 2;
   } catch (const std::exception& e) {
     err << "sectio generate network: " << e.what() << "\n";
+    return 2;
+  }
+  // The model must be one that `sectio run` reads (a --title or --linear-solver the reader
+  // refuses would else be found only by the run): read back before anything is written.
+  try {
+    io::read_model_string(text, o.out.empty() ? "(standard output)" : o.out);
+  } catch (const std::exception& e) {
+    err << "sectio generate network: the generated model is not valid (" << e.what()
+        << "); check the options that go into it verbatim (--title, --linear-solver)\n";
     return 2;
   }
   std::ostream& summary = o.out.empty() ? err : out;

@@ -14,6 +14,7 @@
 #include "io/safe_file.hpp"
 #include "io/ssip_input.hpp"
 #include "potential/graded_molecular_law.hpp"
+#include "section/cross_section.hpp"
 #include "potential/molecular_law.hpp"
 #include "potential/section_pair.hpp"
 #include "potential/ssip_factory.hpp"
@@ -140,12 +141,25 @@ nlohmann::json evaluate_section_text(const std::string& text, const std::string&
                         p.f1.allFinite() && p.m1.allFinite() && p.f2.allFinite() &&
                         p.m2.allFinite() && (!hessian || p.tangent.allFinite());
     if (!finite) {
+      // Overlap (molecules that coincide) is the cause only where the sections can touch
+      // and the law has no regularization; otherwise the numbers overflowed.
+      const double distance = p.q.R21.stableNorm();
+      const double reach = section::circumradius(s1.shape) + section::circumradius(s2.shape);
+      const bool can_overlap = !(distance > reach) && !(phi.regularization() > 0);
       std::ostringstream m;
       m << "non-finite interaction of the pair section1-section2 at R21 = (" << p.q.R21.x() << ", "
-        << p.q.R21.y() << ", " << p.q.R21.z() << "), |R21| = " << p.q.R21.norm()
-        << " (pi = " << p.pi << "): the molecule law is singular where molecules of the two "
-        << "sections coincide (overlapping sections); give the regularization x_reg "
-        << "(docs/section-file.md, \"Laws\")";
+        << p.q.R21.y() << ", " << p.q.R21.z() << "), |R21| = " << distance
+        << " (pi = " << p.pi << "): ";
+      if (can_overlap)
+        m << "the molecule law is singular where molecules of the two "
+          << "sections coincide (overlapping sections); give the regularization x_reg "
+          << "(docs/section-file.md, \"Laws\")";
+      else
+        m << "the sections do not " << (distance > reach ? "overlap" : "meet a singularity")
+          << " (" << (distance > reach ? "distance > sum of the section radii " : "x_reg = ")
+          << (distance > reach ? reach : phi.regularization())
+          << "), but the numbers overflow or underflow double precision: the sizes, the "
+          << "distance and the law's constants are too far from 1 (rescale the units)";
       throw SsipInputError(io::child(r, "law").line(), "law", m.str());
     }
     nlohmann::json j;

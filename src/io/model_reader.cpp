@@ -21,9 +21,11 @@
 #include <sstream>
 #include <utility>
 
+#include "io/representable.hpp"
 #include "io/ssip_input.hpp"
 #include "potential/section_beam_law.hpp"
 #include "solve/linear_solver.hpp"  // have_petsc
+#include "solve/static_solver.hpp"  // linear_solver_settings
 
 namespace sectio::io {
 
@@ -291,6 +293,15 @@ class Reader {
     if (!(v > 0)) fail(n, path, "expected a positive number, got " + n.Scalar());
     return v;
   }
+  // A time of the dynamics: the integrators divide by its square (mass / dt^2), which must
+  // stay far inside double precision.
+  double time(const YAML::Node& n, const std::string& path) const {
+    const double v = positive(n, path);
+    if (!(v >= 1e-100 && v <= 1e100))
+      fail(n, path, "expected a time in 1e-100..1e100 (the integrators divide by the square of "
+                    "the time step: rescale the unit of time), got " + n.Scalar());
+    return v;
+  }
   double nonnegative(const YAML::Node& n, const std::string& path) const {
     const double v = number(n, path);
     if (!(v >= 0)) fail(n, path, "expected a number >= 0, got " + n.Scalar());
@@ -303,14 +314,18 @@ class Reader {
     errno = 0;
     char* end = nullptr;
     const long v = std::strtol(s.c_str(), &end, 10);
-    if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE)
+    if (s.empty() || end != s.c_str() + s.size())
       fail(n, path, "expected an integer, got " + describe(n));
+    if (errno == ERANGE)
+      fail(n, path, "expected an integer in " + std::to_string(std::numeric_limits<long>::min()) +
+                        ".." + std::to_string(std::numeric_limits<long>::max()) + ", got " + s +
+                        " (out of range)");
     return v;
   }
   int integer_in(const YAML::Node& n, const std::string& path, long lo, long hi) const {
     const long v = integer(n, path);
     if (v < lo || v > hi) {
-      if (hi == std::numeric_limits<int>::max())
+      if (hi == std::numeric_limits<int>::max() && v < lo)
         fail(n, path, "expected an integer >= " + std::to_string(lo) + ", got " + n.Scalar());
       fail(n, path, "expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi) +
                         ", got " + n.Scalar());
@@ -351,7 +366,11 @@ class Reader {
   }
   Vec3 nonzero_vec3(const YAML::Node& n, const std::string& path) const {
     const Vec3 v = vec3(n, path);
-    if (!(v.norm() > 0)) fail(n, path, "expected a non-zero vector, got [0, 0, 0]");
+    if (!(v.cwiseAbs().maxCoeff() > 0)) fail(n, path, "expected a non-zero vector, got [0, 0, 0]");
+    if (!(v.norm() > 0) || !std::isfinite(v.norm()))
+      fail(n, path, "expected a vector whose squared length neither underflows nor overflows "
+                    "double precision (a direction: e.g. [0, 0, 1]), got [" + n[0].Scalar() +
+                        ", " + n[1].Scalar() + ", " + n[2].Scalar() + "]");
     return v;
   }
   Vec3 positive_vec3(const YAML::Node& n, const std::string& path) const {
@@ -422,6 +441,32 @@ class Reader {
       throw InputError(loc(n), path, "cannot read this value: " + e.msg);
     }
   }
+  // The node at `rel` ("section.radius", "geometry.points[2][0]") below `n`, or the
+  // deepest one of that path that exists.
+  static YAML::Node node_at(const YAML::Node& n, const std::string& rel) {
+    YAML::Node at = n;
+    std::size_t i = 0;
+    while (i < rel.size()) {
+      if (rel[i] == '.') ++i;
+      YAML::Node next;
+      bool found = false;
+      if (i < rel.size() && rel[i] == '[') {
+        const std::size_t close = rel.find(']', i);
+        const std::size_t k = std::stoul(rel.substr(i + 1, close - i - 1));
+        if (at.IsSequence() && k < at.size()) next.reset(std::as_const(at)[k]), found = true;
+        i = close + 1;
+      } else {
+        const std::size_t end = std::min(rel.find_first_of(".[", i), rel.size());
+        const std::string key = rel.substr(i, end - i);
+        if (at.IsMap() && std::as_const(at)[key])
+          next.reset(std::as_const(at)[key]), found = true;
+        i = end;
+      }
+      if (!found) return at;
+      at.reset(next);
+    }
+    return at;
+  }
   // file:line:column of the entry named by the last component of `key` on `line` below `n`
   // (column 0 if there is none).
   model::SourceLocation locate(const YAML::Node& n, int line, const std::string& key) const;
@@ -460,7 +505,9 @@ model::GeometryDefinition Reader::geometry(const YAML::Node& n, const std::strin
   auto axis_check = [&](const Map& m, const Vec3& t, const std::string& key) {
     if (const YAML::Node* e = m.find(key)) {
       const Vec3 v = vec3(*e, child(path, key));
-      if (v.norm() > 0 && v.normalized().cross(t.normalized()).norm() < 1e-10)
+      if (v.cwiseAbs().maxCoeff() > 0) nonzero_vec3(*e, child(path, key));  // representable
+      if (v.cwiseAbs().maxCoeff() > 0 &&
+          v.stableNormalized().cross(t.stableNormalized()).norm() < 1e-10)
         fail(*e, child(path, key), "must not be parallel to the beam axis");
       return v;
     }
@@ -472,7 +519,7 @@ model::GeometryDefinition Reader::geometry(const YAML::Node& n, const std::strin
     g.start = vec3(require(m, "start", "a list of 3 numbers"), child(path, "start"));
     const YAML::Node en = require(m, "end", "a list of 3 numbers");
     g.end = vec3(en, child(path, "end"));
-    if (!((g.end - g.start).norm() > 0))
+    if (!((g.end - g.start).cwiseAbs().maxCoeff() > 0))
       fail(en, child(path, "end"), "expected a point different from 'start' (zero length)");
     g.e2 = axis_check(m, g.end - g.start, "e2");
   } else if (type == "arc") {
@@ -511,7 +558,7 @@ model::GeometryDefinition Reader::geometry(const YAML::Node& n, const std::strin
       fail(pn, pp, "expected a list of at least 2 points [x, y, z], got " + describe(pn));
     for (std::size_t i = 0; i < pn.size(); ++i) {
       g.points.push_back(vec3(pn[i], index(pp, i)));
-      if (i > 0 && !((g.points[i] - g.points[i - 1]).norm() > 0))
+      if (i > 0 && !((g.points[i] - g.points[i - 1]).cwiseAbs().maxCoeff() > 0))
         fail(pn[i], index(pp, i), "point repeats the previous one (zero-length segment)");
     }
     g.e2 = axis_check(m, g.points[1] - g.points[0], "e2");
@@ -620,6 +667,9 @@ model::BeamDefinition Reader::beam(const YAML::Node& n, const std::string& path)
   section(m, b.section);
   mass(m, b);
   drag(m, b);
+  // sizes that double precision cannot carry through the solve, at their own key
+  for (const SizeProblem& e : {geometry_size_problem(b), section_size_problem(b)})
+    if (!e.empty()) fail(node_at(n, e.key), child(path, e.key), e.message);
   return b;
 }
 
@@ -1370,7 +1420,13 @@ void Reader::solver(const YAML::Node& n, const std::string& path, model::SolverD
     if (auto* e = pm.find("levels")) p.levels = integer_in(*e, child(pp, "levels"), 0, 20);
     if (auto* e = pm.find("factor_solver"))
       p.factor_solver = choice(*e, child(pp, "factor_solver"), kPetscFactor);
-    if (auto* e = pm.find("options")) p.options = string(*e, child(pp, "options"));
+    if (auto* e = pm.find("options")) {
+      p.options = string(*e, child(pp, "options"));
+      // an option PETSc refuses or never reads is an input error here, not a failed solve
+      if (const std::string w = solve::petsc_options_problem(solve::linear_solver_settings(s).petsc);
+          !w.empty())
+        fail(*e, child(pp, "options"), w);
+    }
     if (p.ksp == "preonly" && p.pc != "lu")
       fail(pm.has("pc") ? *pm.find("pc") : *pm.find("ksp"), child(pp, pm.has("pc") ? "pc" : "ksp"),
            "ksp preonly (no Krylov iterations) needs pc lu (a direct solve), got pc " + p.pc);
@@ -1449,9 +1505,9 @@ model::DynamicsDefinition Reader::dynamics(const YAML::Node& n, const std::strin
                "overdamped (no inertia, no velocities)");
 
   // time
-  d.end_time = positive(require(m, "end_time", "a positive number"), key("end_time"));
+  d.end_time = time(require(m, "end_time", "a positive number"), key("end_time"));
   const YAML::Node tn = require(m, "time_step", "a positive number <= end_time");
-  d.time_step = positive(tn, key("time_step"));
+  d.time_step = time(tn, key("time_step"));
   if (d.time_step > d.end_time)
     fail(tn, key("time_step"),
          "expected a number in (0, end_time = " + shortest(d.end_time) + "], got " + tn.Scalar());
@@ -1465,13 +1521,13 @@ model::DynamicsDefinition Reader::dynamics(const YAML::Node& n, const std::strin
     if (const YAML::Node* v = m.find(k); v && !d.adaptive)
       fail(*v, key(k), std::string("'") + k + "' is only used with adaptive: true");
   if (const YAML::Node* v = m.find("min_step")) {
-    d.min_step = positive(*v, key("min_step"));
+    d.min_step = time(*v, key("min_step"));
     if (d.min_step > d.time_step)
       fail(*v, key("min_step"),
            "expected a number <= time_step " + shortest(d.time_step) + ", got " + v->Scalar());
   }
   if (const YAML::Node* v = m.find("max_step")) {
-    d.max_step = positive(*v, key("max_step"));
+    d.max_step = time(*v, key("max_step"));
     if (d.max_step < d.time_step)
       fail(*v, key("max_step"),
            "expected a number >= time_step " + shortest(d.time_step) + ", got " + v->Scalar());

@@ -93,6 +93,22 @@ std::unique_ptr<beam::ReferenceCurve> curve_of(const GeometryDefinition& g) {
 
 }  // namespace
 
+namespace {
+// What a lower layer throws while beam `ib` is built (a section's, a curve's, an element's
+// message), once, with the beam's location and key: "FILE:LINE:COL: beams[0]: beam 'A': ...".
+template <class F>
+auto at_beam(const BeamDefinition& b, std::size_t ib, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const ModelError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw ModelError(where_text(b.where) + "beams[" + std::to_string(ib) + "]: beam '" + b.name +
+                     "': " + e.what());
+  }
+}
+}  // namespace
+
 BeamModel::BeamModel(const ModelDefinition& def) {
   if (def.beams.empty()) throw ModelError(where_text(def.where) + "the model has no beams");
   characteristic_length_ = 0;
@@ -106,7 +122,7 @@ BeamModel::BeamModel(const ModelDefinition& def) {
       throw ModelError(where_text(b.where) + "beam '" + b.name +
                        "': elements must be >= 1 and order in 1..4");
     }
-    const section::SectionStiffness c = beam_stiffness(b);
+    const section::SectionStiffness c = at_beam(b, ib, [&] { return beam_stiffness(b); });
     std::unique_ptr<beam::ReferenceCurve> curve;
     try {
       curve = curve_of(b.geometry);
@@ -119,7 +135,8 @@ BeamModel::BeamModel(const ModelDefinition& def) {
       if (f > 0 && std::isfinite(f))
         bending_force_ = bending_force_ > 0 ? std::min(bending_force_, f) : f;
     }
-    beam::BeamMesh mesh = beam::mesh_curve(*curve, b.elements, b.order);
+    beam::BeamMesh mesh =
+        at_beam(b, ib, [&] { return beam::mesh_curve(*curve, b.elements, b.order); });
     if (b.geometry.twist_deg != 0) {
       // Lambda0(s) = Lambda_curve(s) exp(S(theta(s) e1)): twist about the material tangent.
       const double total = b.geometry.twist_deg * std::numbers::pi / 180.0;
@@ -151,8 +168,9 @@ BeamModel::BeamModel(const ModelDefinition& def) {
         re.push_back(mesh.Lambda[local]);
       }
       const int gp = b.gauss_points > 0 ? b.gauss_points : b.order;
-      elements_.push_back(ModelElement{beam::SimoReissnerElement(xe, re, c, gp), nodes,
-                                       static_cast<int>(ib), b.internal_elasticity});
+      elements_.push_back(
+          ModelElement{at_beam(b, ib, [&] { return beam::SimoReissnerElement(xe, re, c, gp); }),
+                       nodes, static_cast<int>(ib), b.internal_elasticity});
     }
     beams_.push_back(part);
   }

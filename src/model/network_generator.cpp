@@ -5,6 +5,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <deque>
 #include <numbers>
@@ -303,7 +304,11 @@ NetworkParameters resolved(const NetworkParameters& in) {
   if (!(finite(p.eps_psi) && p.eps_psi >= 0))
     bad("eps-psi", "expected a non-negative number, got " + num(p.eps_psi));
   if (p.eps_r == 0 && p.eps_psi == 0) bad("eps-r", "eps-r and eps-psi are both 0");
-  if (p.max_draws == 0) p.max_draws = 200 * p.fibres + 1000;
+  // default 200 N + 1000, in 64 bits (200 x 1e8 fibres overflows an int) and at most
+  // INT_MAX attempts
+  if (p.max_draws == 0)
+    p.max_draws = int(std::min<long long>(200LL * p.fibres + 1000,
+                                          std::numeric_limits<int>::max()));
   if (p.max_draws < 0)
     bad("max-draws", "expected a positive integer, got " + std::to_string(p.max_draws));
 

@@ -212,6 +212,14 @@ const std::vector<std::string>& linear_solver_names() {
   return names;
 }
 
+std::string petsc_options_problem([[maybe_unused]] const PetscSettings& settings) {
+#ifdef SECTIO_HAVE_PETSC
+  return petsc::options_problem(settings);
+#else
+  return "";
+#endif
+}
+
 bool have_petsc() {
 #ifdef SECTIO_HAVE_PETSC
   return true;

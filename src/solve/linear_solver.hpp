@@ -108,6 +108,10 @@ std::unique_ptr<LinearSolver> make_linear_solver(const LinearSolverSettings& set
 // Backend names this build offers, and whether it has PETSc.
 const std::vector<std::string>& linear_solver_names();
 bool have_petsc();
+// What PETSc makes of settings.options ("" if fine, always "" without PETSc): an option it
+// refuses (-pc_type bogus) or never reads (a misspelling), from a trial solve of a 4 x 4
+// system (initializes PETSc).
+std::string petsc_options_problem(const PetscSettings& settings);
 
 // The six rigid-body modes (three translations, three rotations about the origin) of
 // 6-dof beam nodes at `positions`, on the free dofs: row f is global dof

@@ -362,6 +362,56 @@ std::unique_ptr<LinearSolver> make_solver(const PetscSettings& settings) {
   return std::make_unique<PetscSolver>(settings);
 }
 
+std::string options_problem(const PetscSettings& s) {
+  if (s.options.empty()) return "";
+  ensure_initialized();
+  QuietErrors quiet;
+  static std::atomic<int> counter{0};
+  const std::string prefix = "sectiocheck" + std::to_string(++counter) + "_";
+  // A trial solve of a 4 x 4 identity with these settings: setup and solve read every
+  // option a real solve would (the factorization's, the monitors', the viewers').
+  const PetscInt n = 4;
+  Mat a = nullptr;
+  Vec b = nullptr, x = nullptr;
+  KSP ksp = nullptr;
+  std::string problem;
+  try {
+    check(MatCreateSeqAIJ(PETSC_COMM_SELF, n, n, 1, nullptr, &a), "MatCreateSeqAIJ");
+    for (PetscInt i = 0; i < n; ++i) check(MatSetValue(a, i, i, 1.0, INSERT_VALUES), "MatSetValue");
+    check(MatAssemblyBegin(a, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
+    check(MatAssemblyEnd(a, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
+    check(MatCreateVecs(a, &x, &b), "MatCreateVecs");
+    check(VecSet(b, 1.0), "VecSet");
+    check(KSPCreate(PETSC_COMM_SELF, &ksp), "KSPCreate");
+    check(KSPSetOperators(ksp, a, a), "KSPSetOperators");
+    configure_ksp(ksp, s, prefix);
+    check(KSPSetUp(ksp), "KSPSetUp");
+    check(KSPSolve(ksp, b, x), "KSPSolve");
+  } catch (const std::exception& e) {
+    problem = std::string("PETSc refuses these options: ") + e.what();
+  }
+  // Options PETSc never looked at: misspelled, or for another object.
+  std::istringstream in(prefixed(s.options, prefix));
+  std::vector<std::string> unused;
+  for (std::string token; in >> token;) {
+    if (token.rfind("-" + prefix, 0) != 0) continue;
+    PetscBool used = PETSC_FALSE;
+    PetscOptionsUsed(nullptr, token.c_str() + 1, &used);
+    if (!used) unused.push_back("-" + token.substr(1 + prefix.size()));
+    PetscOptionsClearValue(nullptr, token.c_str());
+  }
+  if (ksp) KSPDestroy(&ksp);
+  if (x) VecDestroy(&x);
+  if (b) VecDestroy(&b);
+  if (a) MatDestroy(&a);
+  if (problem.empty() && !unused.empty()) {
+    problem = "PETSc did not use the option" + std::string(unused.size() > 1 ? "s" : "");
+    for (const auto& u : unused) problem += " " + u;
+    problem += " (misspelled, or not an option of this KSP/PC; see -help of a PETSc program)";
+  }
+  return problem;
+}
+
 }  // namespace sectio::solve::petsc
 
 #endif  // SECTIO_HAVE_PETSC

@@ -39,6 +39,10 @@ std::string reason_text(KSPConvergedReason reason);
 // The serial backend (make_linear_solver("petsc") returns one).
 std::unique_ptr<LinearSolver> make_solver(const PetscSettings& settings);
 
+// What is wrong with settings.options ("" if nothing): an option PETSc refuses (-pc_type
+// bogus) or one it never reads (misspelled), found by a trial solve of a 4 x 4 system.
+std::string options_problem(const PetscSettings& settings);
+
 }  // namespace sectio::solve::petsc
 
 #endif  // SECTIO_HAVE_PETSC
