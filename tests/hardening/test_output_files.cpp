@@ -120,11 +120,15 @@ int exec_with_file_limit(std::vector<std::string> args, rlim_t limit, std::strin
 TEST(SafeFile, ReplacesTheTargetAndLeavesNoTemporary) {
   const fs::path d = scratch("replace");
   const fs::path f = d / "a.txt";
+  // Another writer's temporary at the old fixed name `a.txt.tmp` is not touched (the old
+  // routine truncated it, wrote through it and renamed it away).
+  write(d / "a.txt.tmp", "another writer's temporary\n");
   io::write_file_atomically(f.string(), "first\n");
   io::write_file_atomically(f.string(), "second\n");
   EXPECT_EQ(read(f), "second\n");
   EXPECT_EQ(fs::status(f).permissions() & fs::perms::owner_write, fs::perms::owner_write);
-  EXPECT_TRUE(temporaries(d).empty());
+  EXPECT_EQ(read(d / "a.txt.tmp"), "another writer's temporary\n");
+  EXPECT_EQ(temporaries(d), std::vector<std::string>{"a.txt.tmp"});
   // A folder that does not exist: the message names the target and the reason.
   try {
     io::write_file_atomically((d / "no" / "b.txt").string(), "x");
