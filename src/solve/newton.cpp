@@ -70,9 +70,13 @@ NewtonReport Newton::run(model::NodalState& state, const NewtonTarget& target,
   NewtonReport rep;
   const int nf = map_.num_free();
   Eigen::VectorXd f_int, f_extra;
-  // The free-dof tangent, assembled into a pattern kept across the iterations (and steps:
-  // the assembler lives as long as this solver).
+  // The free-dof tangent, assembled into a pattern kept across the iterations of a step.
+  // With interactions the pattern starts afresh at each step: otherwise it would hold the
+  // element pairs of all earlier steps, and the factorization's round-off (UMFPACK's
+  // ordering and pivots follow the pattern) would depend on the run's history, so that a
+  // restarted run differs from the uninterrupted one in the last bits (issue 20.1).
   SparseAssembler& tangent = *assembler_;
+  if (model_.has_interactions()) tangent.forget_pattern();
   std::vector<int> free;
   Eigen::VectorXd kfc_dxc(nf);  // K_fc dx_c, for the prescribed increment
   bool impose = prescribed.size() > 0 && prescribed.lpNorm<Eigen::Infinity>() > 0;

@@ -9,6 +9,12 @@ SparseAssembler::SparseAssembler(int n, std::size_t pending_limit)
   k_.makeCompressed();
 }
 
+void SparseAssembler::forget_pattern() {
+  k_ = Eigen::SparseMatrix<double>(k_.rows(), k_.cols());
+  k_.makeCompressed();
+  pending_.clear();
+}
+
 void SparseAssembler::begin() {
   std::fill(k_.valuePtr(), k_.valuePtr() + k_.nonZeros(), 0.0);
   pending_.clear();

@@ -23,6 +23,8 @@ class SparseAssembler {
  public:
   explicit SparseAssembler(int n, std::size_t pending_limit = std::size_t(1) << 24);
 
+  // Drops the pattern: the next assembly builds it from its own entries.
+  void forget_pattern();
   // Starts an assembly: every value of the pattern becomes zero, the pattern stays.
   void begin();
   // Adds k(a, b) at (index[a], index[b]) for every a, b with index[a], index[b] >= 0
