@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -19,6 +20,7 @@
 #include "app/section_command.hpp"
 #include "io/model_reader.hpp"
 #include "model/beam_model.hpp"
+#include "model/network_generator.hpp"
 #include "solve/linear_solver.hpp"  // have_petsc
 
 using namespace sectio;
@@ -252,4 +254,15 @@ TEST(HostileMessages, NonFiniteSectionPairSaysWhatHappened) {
   const std::string c = message(coincident);
   EXPECT_NE(c.find("overlapping sections); give the regularization x_reg"), std::string::npos)
       << c;
+}
+
+// `generate --fibres 100000000` blamed `--max-draws: ... got -1474835480`, an option not
+// given: the default 200 N + 1000 overflowed an int.
+TEST(HostileMessages, DefaultMaxDrawsOfManyFibresDoesNotOverflow) {
+  model::NetworkParameters p;
+  p.fibres = 100000000;
+  const model::NetworkParameters r = model::resolved(p);
+  EXPECT_EQ(r.max_draws, std::numeric_limits<int>::max());
+  p.fibres = 1000;
+  EXPECT_EQ(model::resolved(p).max_draws, 201000);
 }
