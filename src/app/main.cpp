@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "app/command_guard.hpp"
 #include "app/generate_command.hpp"
 #include "app/run_command.hpp"
 #include "app/section_command.hpp"
@@ -69,17 +70,7 @@ int run_plot_command(const std::vector<std::string>& script_args) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 2;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  // Under mpirun with several ranks: MPI and PETSc first (solve/distributed.hpp).
-  if (const std::string e = sectio::solve::mpi::start(&argc, &argv); !e.empty()) {
-    std::cerr << "error: " << e << "\n";
-    return 2;
-  }
-  struct Finish {
-    ~Finish() { sectio::solve::mpi::finish(); }
-  } finish_at_exit;
+int run_command_line(int argc, char** argv) {
   CLI::App app{"sectio: geometrically exact beams with section-section interaction potentials"};
   app.require_subcommand(1);
 
@@ -120,13 +111,22 @@ int main(int argc, char** argv) {
   CLI::App* gen_net_cmd = sectio::app::add_generate_command(app, generate);
 
   try {
+    const sectio::app::Activity parsing("", "parsing the command line");
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
-  if (*run_cmd) return sectio::app::run_model(run, std::cout, std::cerr);
-  if (*gen_net_cmd) return sectio::app::run_generate_network(generate, std::cout, std::cerr);
+  using sectio::app::Activity;
+  if (*run_cmd) {
+    const Activity doing(run.model_file, "running the model");
+    return sectio::app::run_model(run, std::cout, std::cerr);
+  }
+  if (*gen_net_cmd) {
+    const Activity doing(generate.out, "generating a network model");
+    return sectio::app::run_generate_network(generate, std::cout, std::cerr);
+  }
   if (*plot_cmd) {
+    const Activity doing(plot_dir, "plotting the results");
     std::vector<std::string> a{plot_dir};
     if (!plot_out.empty()) a.insert(a.end(), {"--out", plot_out});
     if (!plot_node.empty()) a.insert(a.end(), {"--node", plot_node});
@@ -134,8 +134,25 @@ int main(int argc, char** argv) {
     return run_plot_command(a);
   }
   if (*sec_cmd) {
+    const Activity doing(section_file, "evaluating the section file");
     return sectio::app::run_section_command(section_file, hessian, table_out, std::cout,
                                             std::cerr);
   }
   return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Under mpirun with several ranks: MPI and PETSc first (solve/distributed.hpp).
+  if (const std::string e = sectio::solve::mpi::start(&argc, &argv); !e.empty()) {
+    std::cerr << "error: " << e << "\n";
+    return 2;
+  }
+  struct Finish {
+    ~Finish() { sectio::solve::mpi::finish(); }
+  } finish_at_exit;
+  // Every exception that escapes a command ends here: one located line, exit 2 or 4
+  // (app/command_guard.hpp), never std::terminate.
+  return sectio::app::run_guarded(std::cerr, [&] { return run_command_line(argc, argv); });
 }

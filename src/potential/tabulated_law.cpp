@@ -1,7 +1,10 @@
 #include "potential/tabulated_law.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <nlohmann/json.hpp>
@@ -86,6 +89,39 @@ std::array<double, 4> TabulatedLaw::coordinates(const Vec3& R21, const Vec3& Psi
   return {j[0].v, j[1].v, j[2].v, j[3].v};
 }
 
+namespace {
+// A table file is read only when it is a regular file no larger than kMaxTableFileBytes, and
+// its grid is accepted only with at most kMaxTableNodes nodes (n_d n_a n_b n_w, computed with
+// overflow checks). The bound is memory: a table of N nodes holds 8 N bytes of node values and
+// up to 8 x 5.1 N bytes of spline coefficients ((n + 2)^4 / n^4 <= 5.1 for n >= 4), and while it
+// is read the file text (~25 bytes per value as to_json_text() writes it) and the JSON tree (16 bytes
+// per value); at N = 2^21 (e.g. 64 x 32 x 32 x 32, 180 times the default 16 x 9 x 9 x 9) that is
+// at most ~220 MB. The coefficient index is an int (spline()): (n + 2)^4 < 2^31 holds as well.
+constexpr std::size_t kMaxTableNodes = std::size_t(1) << 21;
+constexpr std::uintmax_t kMaxTableFileBytes = std::uintmax_t(64) << 20;  // 2^21 x ~25 bytes + slack
+
+// Product of the four grid sizes, each >= 4; "" or what is wrong.
+std::string check_grid(const std::array<int, 4>& n, std::size_t* nodes) {
+  static const char* axis[4] = {"n_d", "n_theta1", "n_theta2", "n_w"};
+  std::size_t count = 1, coef = 1;
+  for (int k = 0; k < 4; ++k) {
+    if (n[k] < 4)
+      return std::string("grid size n[") + std::to_string(k) + "] (" + axis[k] + ") = " +
+             std::to_string(n[k]) + ": at least 4 nodes per axis";
+    const auto nk = static_cast<std::size_t>(n[k]);
+    if (__builtin_mul_overflow(count, nk, &count) || count > kMaxTableNodes ||
+        __builtin_mul_overflow(coef, nk + 2, &coef) || coef > (std::size_t(1) << 30))
+      return "grid sizes n = [" + std::to_string(n[0]) + ", " + std::to_string(n[1]) + ", " +
+             std::to_string(n[2]) + ", " + std::to_string(n[3]) + "]: more than " +
+             std::to_string(kMaxTableNodes) +
+             " nodes in all (the bound that keeps a table's memory below ~220 MB)";
+  }
+  if (nodes) *nodes = count;
+  return "";
+}
+
+}  // namespace
+
 static void compute_coefficients(const std::array<int, 4>& n, const std::vector<double>& values,
                                  std::vector<double>& coef) {
   // Separable: transform along one axis at a time, growing that axis from n to n + 2.
@@ -136,8 +172,8 @@ TabulatedLaw TabulatedLaw::build(const section::CrossSection& s1, const section:
         !s->density.is_uniform())
       throw std::invalid_argument(
           "tabulated law: the reduced coordinates need homogeneous circular sections");
-  if (o.n_d < 4 || o.n_a < 4 || o.n_b < 4 || o.n_w < 4)
-    throw std::invalid_argument("tabulated law: at least 4 nodes per axis");
+  if (const std::string g = check_grid({o.n_d, o.n_a, o.n_b, o.n_w}, nullptr); !g.empty())
+    throw std::invalid_argument("tabulated law: " + g);
   const double rs = s1.shape.radius + s2.shape.radius;
   const double dmin = o.d_min > 0 ? o.d_min : 1.2 * rs, dmax = o.d_max > 0 ? o.d_max : 8.0 * rs;
   if (!(dmax > dmin)) throw std::invalid_argument("tabulated law: need d_max > d_min > 0");
@@ -180,7 +216,10 @@ double TabulatedLaw::spline(const std::array<double, 4>& y, double* grad, double
   for (int k = 0; k < 4; ++k) {
     h[k] = (hi_[k] - lo_[k]) / (n_[k] - 1);
     const double u = (y[k] - lo_[k]) / h[k];
-    cell[k] = std::clamp(static_cast<int>(std::floor(u)), 0, n_[k] - 2);
+    // Clamped before the conversion (a far or degenerate configuration gives |u| >> 2^31 or
+    // NaN, whose conversion to int is undefined); the boundary cell extrapolates.
+    const double uc = std::isnan(u) ? 0.0 : std::clamp(u, 0.0, double(n_[k] - 2));
+    cell[k] = static_cast<int>(std::floor(uc));
     basis(u - cell[k], B[k], dB[k], d2B[k]);
     for (int i = 0; i < 4; ++i) {
       dB[k][i] /= h[k];
@@ -284,32 +323,112 @@ std::string TabulatedLaw::to_json_text() const {
   return j.dump() + '\n';
 }
 
+namespace {
+[[noreturn]] void table_error(const std::string& path, const std::string& what) {
+  throw std::invalid_argument("table file '" + path + "': " + what);
+}
+
+// The file's text: a regular file (not a folder, device or FIFO) of bounded size.
+std::string read_table_text(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st))
+    table_error(path, "does not exist (write one with sectio section FILE --table OUT)");
+  if (fs::is_directory(st)) table_error(path, "is a folder, not a table file");
+  if (!fs::is_regular_file(st))
+    table_error(path, "is not a regular file (a device, FIFO or socket); give a table file");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) table_error(path, "cannot read its size: " + ec.message());
+  if (size == 0) table_error(path, "is empty");
+  if (size > kMaxTableFileBytes)
+    table_error(path, "is " + std::to_string(size) + " bytes, more than the " +
+                          std::to_string(kMaxTableFileBytes) +
+                          " a table of at most " + std::to_string(kMaxTableNodes) +
+                          " nodes needs");
+  std::ifstream f(path, std::ios::binary);
+  if (!f) table_error(path, std::string("cannot open: ") + std::strerror(errno));
+  std::string text(static_cast<std::size_t>(size), '\0');
+  f.read(text.data(), static_cast<std::streamsize>(size));
+  if (f.gcount() != static_cast<std::streamsize>(size))
+    table_error(path, "read " + std::to_string(f.gcount()) + " of " + std::to_string(size) +
+                          " bytes (the file changed while it was read?)");
+  return text;
+}
+
+double finite_number(const nlohmann::json& v, const std::string& path, const std::string& key) {
+  if (!v.is_number()) table_error(path, key + " is " + (v.is_null() ? "null" : v.type_name()) +
+                                            ", expected a finite number");
+  const double x = v.get<double>();
+  if (!std::isfinite(x)) table_error(path, key + " is not finite");
+  return x;
+}
+}  // namespace
+
 TabulatedLaw TabulatedLaw::load(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw std::invalid_argument("cannot open table file " + path);
+  const std::string text = read_table_text(path);
   nlohmann::json j;
+  // The JSON tree is bounded while it is parsed: a file of short numbers ("0,") would
+  // otherwise build a tree of 16 bytes per value before the grid check.
+  std::size_t items = 0;
+  const auto bound = [&](int, nlohmann::json::parse_event_t event, nlohmann::json&) {
+    using E = nlohmann::json::parse_event_t;
+    if ((event == E::value || event == E::array_start || event == E::object_start) &&
+        ++items > kMaxTableNodes + 64)
+      table_error(path, "more than " + std::to_string(kMaxTableNodes) + " values");
+    return true;
+  };
   try {
-    j = nlohmann::json::parse(f);
-    TabulatedLaw T;
-    if (j.at("format") != "sectio-ssip-table-1") throw std::invalid_argument("unknown format");
-    T.lo_ = j.at("lo").get<std::array<double, 4>>();
-    T.hi_ = j.at("hi").get<std::array<double, 4>>();
-    T.n_ = j.at("n").get<std::array<int, 4>>();
-    T.power_ = j.at("power").get<double>();
-    T.values_ = j.at("values").get<std::vector<double>>();
-    std::size_t count = 1;
-    for (int k = 0; k < 4; ++k) {
-      if (T.n_[k] < 4 || !(T.hi_[k] > T.lo_[k])) throw std::invalid_argument("bad grid");
-      count *= T.n_[k];
-    }
-    if (T.values_.size() != count) throw std::invalid_argument("value count does not match grid");
-    compute_coefficients(T.n_, T.values_, T.coef_);
-    return T;
-  } catch (const nlohmann::json::exception& e) {
-    throw std::invalid_argument("table file " + path + ": " + e.what());
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("table file " + path + ": " + e.what());
+    j = nlohmann::json::parse(text, bound);
+  } catch (const nlohmann::json::exception& e) {  // parse_error; out_of_range: 1e999
+    table_error(path, std::string("not a valid JSON table (truncated or corrupt file?): ") +
+                          e.what());
   }
+  if (!j.is_object()) table_error(path, "expected a JSON object written by sectio section --table");
+  auto at = [&](const char* key) -> const nlohmann::json& {
+    const auto it = j.find(key);
+    if (it == j.end()) table_error(path, std::string("missing \"") + key + "\"");
+    return *it;
+  };
+  const nlohmann::json& format = at("format");
+  if (!format.is_string() || format.get<std::string>() != "sectio-ssip-table-1")
+    table_error(path, "unknown format " + format.dump().substr(0, 80) +
+                          " (expected \"sectio-ssip-table-1\")");
+  TabulatedLaw T;
+  auto four = [&](const char* key) -> const nlohmann::json& {
+    const nlohmann::json& a = at(key);
+    if (!a.is_array() || a.size() != 4)
+      table_error(path, std::string("\"") + key + "\" must be a list of 4 numbers");
+    return a;
+  };
+  const nlohmann::json &lo = four("lo"), &hi = four("hi"), &n = four("n");
+  for (int k = 0; k < 4; ++k) {
+    const std::string ks = "[" + std::to_string(k) + "]";
+    T.lo_[k] = finite_number(lo[k], path, "lo" + ks);
+    T.hi_[k] = finite_number(hi[k], path, "hi" + ks);
+    if (!(T.hi_[k] > T.lo_[k]) || !std::isfinite(T.hi_[k] - T.lo_[k]))
+      table_error(path, "hi" + ks + " must be greater than lo" + ks);
+    const double nk = finite_number(n[k], path, "n" + ks);
+    if (!n[k].is_number_integer() || nk < 4 || nk > 1 << 30)
+      table_error(path, "grid size n" + ks + " = " + n[k].dump() +
+                            ": expected an integer >= 4 (nodes per axis)");
+    T.n_[k] = static_cast<int>(nk);
+  }
+  if (!(T.hi_[0] < 700))  // hi[0] = ln d_max: the cutoff exp(hi[0]) stays finite
+    table_error(path, "hi[0] (ln of the largest distance) must be below 700");
+  std::size_t count = 0;
+  if (const std::string g = check_grid(T.n_, &count); !g.empty()) table_error(path, g);
+  T.power_ = finite_number(at("power"), path, "power");
+  const nlohmann::json& values = at("values");
+  if (!values.is_array()) table_error(path, "\"values\" must be a list of numbers");
+  if (values.size() != count)
+    table_error(path, std::to_string(values.size()) + " values, the grid n = " + n.dump() +
+                          " has " + std::to_string(count) + " nodes (truncated file?)");
+  T.values_.resize(count);
+  for (std::size_t i = 0; i < count; ++i)
+    T.values_[i] = finite_number(values[i], path, "values[" + std::to_string(i) + "]");
+  compute_coefficients(T.n_, T.values_, T.coef_);
+  return T;
 }
 
 }  // namespace sectio::potential

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <new>
 #include <stdexcept>
 
 #ifdef SECTIO_HAVE_PETSC
@@ -24,6 +25,10 @@ class SparseLuSolver final : public LinearSolver {
     k_.makeCompressed();
     if (!pattern_.same_as(k_)) lu_.analyzePattern(k_);
     lu_.factorize(k_);
+    // Eigen's SparseLU reports a failed allocation only in lastErrorMessage() ("UNABLE TO
+    // ALLOCATE WORKING MEMORY" leaves info() == Success, and solve() then reads freed memory:
+    // a segfault under ulimit -v); it is out of memory, not a singular matrix.
+    if (lu_.lastErrorMessage().rfind("UNABLE TO", 0) == 0) throw std::bad_alloc();
     if (lu_.info() != Eigen::Success) {
       pattern_.invalidate();
       return fail("sparse LU: singular matrix (" + lu_.lastErrorMessage() + ")");
@@ -92,6 +97,7 @@ class UmfpackSolver final : public LinearSolver {
     lu_.factorize(k_);
     if (lu_.info() != Eigen::Success) {
       const int status = lu_.umfpackFactorizeReturncode();
+      if (status == UMFPACK_ERROR_out_of_memory) throw std::bad_alloc();
       if (status != UMFPACK_WARNING_singular_matrix) pattern_.invalidate();
       return fail(status == UMFPACK_WARNING_singular_matrix
                       ? std::string("UMFPACK: singular matrix (zero pivot)")
