@@ -15,3 +15,7 @@ target_link_libraries(network_scale PRIVATE sectio_core)
 # driver; BENCHMARKS.md "Graded molecular SSIP").
 add_executable(graded_molecular_cost ${CMAKE_CURRENT_SOURCE_DIR}/graded_molecular_cost.cpp)
 target_link_libraries(graded_molecular_cost PRIVATE sectio_core)
+
+# Issue 20.4: the memory estimate of model files (plain driver; BENCHMARKS.md "Memory estimate").
+add_executable(memory_estimate ${CMAKE_CURRENT_SOURCE_DIR}/memory_estimate.cpp)
+target_link_libraries(memory_estimate PRIVATE sectio_core)

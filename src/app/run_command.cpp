@@ -384,7 +384,10 @@ int run_model(const RunOptions& options, std::ostream& out, std::ostream& err) {
   // One run per output folder, refused before any solve; held until the results are written.
   std::unique_ptr<io::OutputLock> lock;
   try {
-    std::filesystem::create_directories(dir);
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec)
+      throw std::runtime_error("cannot create output directory '" + dir + "': " + ec.message());
     lock = std::make_unique<io::OutputLock>(dir, "sectio run " + options.model_file);
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\n";

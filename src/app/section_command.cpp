@@ -13,6 +13,7 @@
 
 #include "io/safe_file.hpp"
 #include "io/ssip_input.hpp"
+#include "io/input_limits.hpp"
 #include "potential/graded_molecular_law.hpp"
 #include "section/cross_section.hpp"
 #include "potential/molecular_law.hpp"
@@ -54,11 +55,14 @@ SectionInputError::SectionInputError(std::string file, int line, std::string key
 
 nlohmann::json evaluate_section_file(const std::string& file, bool hessian,
                                      const std::string& table_out) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw SectionInputError(file, -1, "", "cannot open file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return evaluate_section_text(text.str(), file, hessian, table_out);
+  // A regular file of at most kMaxSectionFileBytes, checked before anything is read.
+  std::string text, error;
+  if (!io::read_bounded_file(file, io::kMaxSectionFileBytes, "section file", text, error)) {
+    std::error_code ec;
+    throw SectionInputError(file, -1, "",
+                            std::filesystem::exists(file, ec) ? error : "cannot open file");
+  }
+  return evaluate_section_text(text, file, hessian, table_out);
 }
 
 nlohmann::json evaluate_section_text(const std::string& text, const std::string& file, bool hessian,
@@ -91,6 +95,13 @@ nlohmann::json evaluate_section_text(const std::string& text, const std::string&
         r.raw("ssip"), "ssip", std::filesystem::path(file).parent_path().string());
     choice.potential = phi;
     choice.resolution = order;
+    // The uniform quadrature (the law itself, or the value printed beside a closed-form or
+    // tabulated law) is bounded before any point is made: n1 x n2 molecule pairs.
+    if (choice.kind != potential::SsipDefinition::Kind::Quadratic &&
+        choice.rule != potential::SsipDefinition::Rule::Graded)
+      if (const std::string w = io::quadrature_work_problem(s1, s2, order, phi.terms().size());
+          !w.empty())
+        r.has("resolution") ? r.fail("resolution", w) : io::child(r, "section1").fail("shape", w);
     if (!table_out.empty() && choice.kind == potential::SsipDefinition::Kind::Table &&
         io::same_file(table_out, choice.table_file))
       throw SectionInputError(file, -1, "",

@@ -21,6 +21,7 @@
 #include <sstream>
 #include <utility>
 
+#include "io/input_limits.hpp"
 #include "io/representable.hpp"
 #include "io/ssip_input.hpp"
 #include "potential/section_beam_law.hpp"
@@ -321,6 +322,24 @@ class Reader {
                         ".." + std::to_string(std::numeric_limits<long>::max()) + ", got " + s +
                         " (out of range)");
     return v;
+  }
+  // A count that multiplies the work of a run (steps, elements, iterations): lo..cap, and
+  // above the cap (also beyond the range of a long) "at most CAP" with what it counts.
+  int count(const YAML::Node& n, const std::string& path, long lo, long cap,
+            const std::string& what) const {
+    if (n.IsScalar() && n.Tag() != "!") {
+      const std::string s = n.Scalar();
+      const bool digits = !s.empty() && std::all_of(s.begin() + (s[0] == '+'), s.end(), [](unsigned char c) {
+        return std::isdigit(c);
+      }) && s != "+";
+      errno = 0;
+      const long v = digits ? std::strtol(s.c_str(), nullptr, 10) : 0;
+      if (digits && (errno == ERANGE || v > cap))
+        fail(n, path,
+             "expected at most " + with_commas(double(cap)) + " " + what + " (a cap on the work "
+             "of one run, docs/model-file.md \"Limits\"), got " + s);
+    }
+    return integer_in(n, path, lo, cap);
   }
   int integer_in(const YAML::Node& n, const std::string& path, long lo, long hi) const {
     const long v = integer(n, path);
@@ -658,7 +677,7 @@ model::BeamDefinition Reader::beam(const YAML::Node& n, const std::string& path)
   b.name = name(require(m, "name", "a unique beam name"), child(path, "name"));
   b.geometry = geometry(require(m, "geometry", "a mapping with a 'type'"), child(path, "geometry"));
   if (const YAML::Node* v = m.find("elements"))
-    b.elements = integer_in(*v, child(path, "elements"), 1, std::numeric_limits<int>::max());
+    b.elements = count(*v, child(path, "elements"), 1, kMaxElements, "elements per beam");
   if (const YAML::Node* v = m.find("order")) b.order = integer_in(*v, child(path, "order"), 1, 4);
   if (const YAML::Node* v = m.find("gauss_points"))
     b.gauss_points = integer_in(*v, child(path, "gauss_points"), 1, 10);
@@ -1183,6 +1202,14 @@ model::InteractionDefinition Reader::interaction(
       s1.density.value = d.density_a;
       s2.density.value = d.density_b;
       if (!tried.insert(shape_key(s1.shape) + "|" + shape_key(s2.shape)).second) continue;
+      // the molecule pairs of one section-pair evaluation (uniform rule), before any is built
+      if (d.ssip.kind == K::Quadrature && d.ssip.rule == potential::SsipDefinition::Rule::Uniform)
+        if (const std::string w = quadrature_work_problem(s1, s2, d.ssip.resolution,
+                                                          d.ssip.potential.terms().size());
+            !w.empty()) {
+          const char* k = m.has("resolution") ? "resolution" : m.has("section") ? "section" : "";
+          fail(*k ? *m.find(k) : n, *k ? child(path, k) : path, w);
+        }
       try {
         potential::make_ssip_law(d.ssip, s1, s2);
       } catch (const std::invalid_argument& e) {  // SsipDefinitionError and the laws' own
@@ -1338,7 +1365,7 @@ void Reader::arc_length(const YAML::Node& n, const std::string& path,
   if (auto* v = m.find("target_iterations"))
     a.target_iterations = integer_in(*v, child(path, "target_iterations"), 1, 1000);
   if (auto* v = m.find("max_steps"))
-    a.max_steps = integer_in(*v, child(path, "max_steps"), 1, 10000000);
+    a.max_steps = count(*v, child(path, "max_steps"), 1, kMaxSteps, "arc-length steps");
   if (auto* v = m.find("load_scale")) a.load_scale = nonnegative(*v, child(path, "load_scale"));
   if (auto* v = m.find("final_load_factor"))
     a.final_load_factor = positive(*v, child(path, "final_load_factor"));
@@ -1377,9 +1404,11 @@ void Reader::solver(const YAML::Node& n, const std::string& path, model::SolverD
   if (auto* v = m.find("line_search")) s.line_search = boolean(*v, child(path, "line_search"));
   if (auto* v = m.find("line_search_steps"))
     s.line_search_steps = integer_in(*v, child(path, "line_search_steps"), 1, 30);
-  if (auto* v = m.find("load_steps")) s.load_steps = integer_in(*v, child(path, "load_steps"), 1, imax);
+  if (auto* v = m.find("load_steps"))
+    s.load_steps = count(*v, child(path, "load_steps"), 1, kMaxSteps, "load steps");
   if (auto* v = m.find("max_iterations"))
-    s.max_iterations = integer_in(*v, child(path, "max_iterations"), 1, imax);
+    s.max_iterations = count(*v, child(path, "max_iterations"), 1, kMaxIterations,
+                             "Newton iterations per step");
   if (auto* v = m.find("residual_tolerance"))
     s.residual_tolerance = positive(*v, child(path, "residual_tolerance"));
   if (auto* v = m.find("increment_tolerance"))
@@ -1514,6 +1543,11 @@ model::DynamicsDefinition Reader::dynamics(const YAML::Node& n, const std::strin
   if (const YAML::Node* v = m.find("rho_inf")) {
     d.rho_inf = number(*v, key("rho_inf"));
     if (!(d.rho_inf >= 0 && d.rho_inf <= 1))
+  if (const double steps = d.end_time / d.time_step; !(steps <= double(kMaxSteps) + 0.5))
+    fail(tn, key("time_step"),
+         "end_time / time_step = " + with_commas(steps) + " time steps, above the cap of " +
+             with_commas(double(kMaxSteps)) + " steps of one run (docs/model-file.md \"Limits\"); "
+             "give a larger time_step (at least " + shortest(d.end_time / double(kMaxSteps)) + ")");
       fail(*v, key("rho_inf"), "expected a number in [0, 1], got " + v->Scalar());
   }
   if (const YAML::Node* v = m.find("adaptive")) d.adaptive = boolean(*v, key("adaptive"));
@@ -1528,6 +1562,12 @@ model::DynamicsDefinition Reader::dynamics(const YAML::Node& n, const std::strin
   }
   if (const YAML::Node* v = m.find("max_step")) {
     d.max_step = time(*v, key("max_step"));
+    // the default min_step is time_step / 1024: the same cap on the smallest steps
+    if (const double steps = d.end_time / d.min_step; !(steps <= 1024.0 * double(kMaxSteps) + 0.5))
+      fail(*v, key("min_step"),
+           "end_time / min_step = " + with_commas(steps) + ", above the cap of 1024 x " +
+               with_commas(double(kMaxSteps)) + " (docs/model-file.md \"Limits\"); give a "
+               "larger min_step (at least " + shortest(d.end_time / (1024.0 * double(kMaxSteps))) + ")");
     if (d.max_step < d.time_step)
       fail(*v, key("max_step"),
            "expected a number >= time_step " + shortest(d.time_step) + ", got " + v->Scalar());
@@ -1662,8 +1702,15 @@ void Reader::phases(const YAML::Node& n, const std::string& path,
         fail(m.has("name") ? *m.find("name") : n[k], child(p, "name"),
              "duplicated phase name '" + ph.name + "' (first defined at line " +
                  std::to_string(other.where.line) + ")");
-    ph.steps = integer_in(require(m, "steps", "the number of steps of the phase"),
-                          child(p, "steps"), 1, 1000000);
+    const YAML::Node steps_node = require(m, "steps", "the number of steps of the phase");
+    ph.steps = count(steps_node, child(p, "steps"), 1, kMaxSteps, "steps");
+    long total_steps = ph.steps;
+    for (const auto& other : md.phases) total_steps += other.steps;
+    if (total_steps > kMaxSteps)
+      fail(steps_node, child(p, "steps"),
+           "the phases up to this one have " + with_commas(double(total_steps)) +
+               " steps, above the cap of " + with_commas(double(kMaxSteps)) +
+               " steps of one run (docs/model-file.md \"Limits\")");
     if (auto* v = m.find("method")) ph.method = method(*v, child(p, "method"));
     // {name: to} or {name: [from, to]}
     auto ramps = [&](const char* key, const std::vector<std::string>& known,
@@ -1734,7 +1781,13 @@ model::ModelDefinition Reader::read(const YAML::Node& root) {
                        "couplings", "solver", "phases", "output", "dynamics"},
                       "a mapping with 'beams' at the top level");
   md.where = loc(root);
-  if (auto* v = top.find("title")) md.title = string(*v, "title");
+  if (auto* v = top.find("title")) {
+    md.title = string(*v, "title");
+    if (md.title.size() > kMaxTitleChars)
+      fail(*v, "title",
+           "expected at most " + with_commas(double(kMaxTitleChars)) + " characters, got " +
+               with_commas(double(md.title.size())) + " (a title is one line; put notes in comments)");
+  }
 
   const YAML::Node bn = require(top, "beams", "a list of beams");
   if (!bn.IsSequence() || bn.size() == 0)
@@ -1911,12 +1964,12 @@ model::ModelDefinition read_model_string(const std::string& text, const std::str
 }
 
 model::ModelDefinition read_model_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path, 0, 0}, "", "cannot open the model file (does it exist?)");
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (in.bad()) throw InputError({path, 0, 0}, "", "error while reading the model file");
-  return read_model_string(s.str(), path);
+  // A regular file of at most kMaxModelFileBytes, checked before anything is read
+  // (`sectio run /dev/zero` would otherwise read until memory runs out).
+  std::string text, error;
+  if (!read_bounded_file(path, kMaxModelFileBytes, "model file", text, error))
+    throw InputError({path, 0, 0}, "", error);
+  return read_model_string(text, path);
 }
 
 }  // namespace sectio::io

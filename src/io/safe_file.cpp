@@ -210,8 +210,10 @@ bool is_run_output_name(const std::string& n) {
     const std::size_t k = std::strlen(s);
     return n.size() >= k && n.compare(n.size() - k, k, s) == 0;
   };
+  // The checkpoint names are app/checkpoint.hpp's kCheckpointName, kCheckpointStepsName.
   return n == "result.json" || n == "history.csv" || n == "sectio.pvd" || n == kOutputLockName ||
-         (starts("sectio_") && ends(".vtu")) || starts("checkpoint") || starts("restart");
+         n == "checkpoint.json" || n == "checkpoint_steps.jsonl" ||
+         (starts("sectio_") && ends(".vtu"));
 }
 
 std::pair<std::string, std::string> input_overwritten_by_run(

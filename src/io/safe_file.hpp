@@ -70,8 +70,9 @@ inline constexpr const char* kOutputLockName = ".sectio.lock";
 bool same_file(const std::string& a, const std::string& b);
 
 // Whether `name` (a file name, no folder) is one `sectio run` writes into its output
-// folder: result.json, history.csv, sectio.pvd, sectio_*.vtu, checkpoint* / restart*
-// files, temporaries (.*.tmp) and the lock file.
+// folder: result.json, history.csv, sectio.pvd, sectio_*.vtu, checkpoint.json,
+// checkpoint_steps.jsonl and the lock file. (Temporaries are new files, O_EXCL: never an
+// input.)
 bool is_run_output_name(const std::string& name);
 
 // The first of `inputs` that `sectio run` into `out_dir` would replace: an input that is,

@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <vector>
 
+#include "io/input_limits.hpp"
+
 namespace sectio::io {
 
 int line_of(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
@@ -116,6 +118,9 @@ section::CrossSection read_cross_section(const NodeReader& r) {
     } else if (shape == "polygon") {
       const YAML::Node p = r.raw("points");
       if (!p || !p.IsSequence()) r.fail("points", "expected a list of [x, y] points");
+      if (p.size() > kMaxPolygonPoints)  // ear clipping is cubic in the vertices
+        r.fail("points", "expected at most " + with_commas(double(kMaxPolygonPoints)) +
+                             " polygon vertices, got " + with_commas(double(p.size())));
       std::vector<Eigen::Vector2d> pts;
       for (const auto& q : p) pts.push_back(r.vec2(q, "points"));
       try {
@@ -137,6 +142,9 @@ section::CrossSection read_cross_section(const NodeReader& r) {
     const YAML::Node ds = r.raw("density_samples");
     if (!ds.IsSequence() || ds.size() == 0)
       r.fail("density_samples", "expected a list of {point: [x, y], value: v}");
+    if (ds.size() > kMaxDensitySamples)  // every quadrature point sums over all samples
+      r.fail("density_samples", "expected at most " + with_commas(double(kMaxDensitySamples)) +
+                                    " samples, got " + with_commas(double(ds.size())));
     for (const auto& e : ds) {
       NodeReader er(e, r.key("density_samples"), line_of(e));
       er.only({"point", "value"});
@@ -223,6 +231,10 @@ potential::MoleculePotential read_molecule_potential(const NodeReader& r) {
     r.only({"type", "terms", "x_reg"});
     const YAML::Node ts = r.raw("terms");
     if (!ts || !ts.IsSequence() || ts.size() == 0) r.fail("terms", "expected a list of laws");
+    if (ts.size() > kMaxSumTerms)  // every molecule pair evaluates every term
+      r.fail("terms", "expected at most " + std::to_string(kMaxSumTerms) + " terms, got " +
+                          with_commas(double(ts.size())) +
+                          " (equal terms add up: give one with the summed k)");
     for (std::size_t i = 0; i < ts.size(); ++i) {
       NodeReader tr(ts[i], r.key("terms[" + std::to_string(i) + "]"), line_of(ts[i]));
       if (!ts[i].IsMap()) r.fail("terms", "each term must be a mapping");

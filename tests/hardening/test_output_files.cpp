@@ -328,6 +328,13 @@ TEST(OutputLock, ASecondRunIntoTheFolderIsRefusedAtOnceNamingTheFirst) {
   const RunResult r = run(model, out);
   EXPECT_EQ(r.code, app::kConverged) << r.err;
   EXPECT_TRUE(fs::is_regular_file(out / ".sectio.lock"));
+  // --out naming a file: the folder cannot be made, exit 4 naming it.
+  write(d / "a_file", "x");
+  const RunResult f = run(model, d / "a_file");
+  EXPECT_EQ(f.code, app::kOutputFailed);
+  EXPECT_NE(f.err.find("cannot create output directory '" + (d / "a_file").string() + "'"),
+            std::string::npos)
+      << f.err;
   // Bad input is refused before the lock: no output folder is created.
   write(d / "bad.yaml", "beams: 3\n");
   const RunResult b = run(d / "bad.yaml", d / "never");
@@ -380,7 +387,8 @@ TEST(OutputFiles, AnOutputThatWouldReplaceAnInputIsRefused) {
   fs::create_directories(out);
   const std::string text = model_text();
   // The model file at each name the run writes, and a symlink to one of them.
-  for (const char* name : {"result.json", "history.csv", "sectio.pvd", "sectio_curve_00001.vtu"}) {
+  for (const char* name :
+       {"result.json", "history.csv", "sectio.pvd", "sectio_curve_00001.vtu", "checkpoint.json"}) {
     const fs::path model = out / name;
     write(model, text);
     const RunResult r = run(model, out);
