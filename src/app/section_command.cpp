@@ -130,6 +130,14 @@ nlohmann::json evaluate_section_text(const std::string& text, const std::string&
     } else {
       r.fail("R21", "missing: give R21 (and Psi21) or r1, Lambda1, r2, Lambda2");
     }
+    // A rotation vector beyond 1e8 rad keeps no digit of its angle (and overflows in exp).
+    for (const char* k : {"Psi21", "Lambda1", "Lambda2"})
+      if (r.has(k) && !(r.vec3(k).stableNorm() <= 1e8)) {
+        std::ostringstream m;
+        m << "expected a rotation vector with |" << k << "| <= 1e8 rad (its angle is lost in "
+          << "round-off beyond), got |" << k << "| = " << r.vec3(k).stableNorm();
+        r.fail(k, m.str());
+      }
 
     std::shared_ptr<const potential::SsipLaw> law_ptr;
     try {
@@ -166,11 +174,12 @@ nlohmann::json evaluate_section_text(const std::string& text, const std::string&
           << "sections coincide (overlapping sections); give the regularization x_reg "
           << "(docs/section-file.md, \"Laws\")";
       else
-        m << "the sections do not " << (distance > reach ? "overlap" : "meet a singularity")
-          << " (" << (distance > reach ? "distance > sum of the section radii " : "x_reg = ")
+        m << (distance > reach ? "the sections do not overlap (distance > sum of the section radii "
+                               : "the law is regularized (x_reg = ")
           << (distance > reach ? reach : phi.regularization())
-          << "), but the numbers overflow or underflow double precision: the sizes, the "
-          << "distance and the law's constants are too far from 1 (rescale the units)";
+          << "), but the numbers overflow or underflow double precision: the sizes, "
+          << "densities, distance, x_reg or the law's constants are too far from 1 (rescale "
+          << "the units)";
       throw SsipInputError(io::child(r, "law").line(), "law", m.str());
     }
     nlohmann::json j;

@@ -254,6 +254,18 @@ TEST(HostileMessages, NonFiniteSectionPairSaysWhatHappened) {
   const std::string c = message(coincident);
   EXPECT_NE(c.find("overlapping sections); give the regularization x_reg"), std::string::npos)
       << c;
+  // regularized, but below x_reg = 1e-300 the numbers overflow: not blamed on a missing x_reg
+  std::string regularized = coincident;
+  regularized.replace(regularized.find("m: 6}"), 5, "m: 6, x_reg: 1e-300}");
+  const std::string g = message(regularized);
+  EXPECT_NE(g.find("the law is regularized (x_reg = 1e-300), but the numbers overflow"),
+            std::string::npos) << g;
+  // a rotation vector of 1e300 rad (was: a NaN blamed on the law) at its own key
+  std::string turned = far;
+  turned.replace(turned.find("resolution"), 0, "Psi21: [1e300, 0, 0]\n");
+  const std::string t = message(turned);
+  EXPECT_EQ(t.rfind("pair.yaml:5: Psi21: expected a rotation vector with |Psi21| <= 1e8 rad", 0),
+            0u) << t;
 }
 
 // `generate --fibres 100000000` blamed `--max-draws: ... got -1474835480`, an option not
