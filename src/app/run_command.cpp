@@ -14,6 +14,7 @@
 
 #include "app/progress.hpp"
 #include "app/work_estimate.hpp"
+#include "io/input_limits.hpp"
 #include "io/model_reader.hpp"
 #include "io/result_writer.hpp"
 #include "io/safe_file.hpp"
@@ -394,7 +395,7 @@ int run_model(const RunOptions& options, std::ostream& out, std::ostream& err) {
     return kOutputFailed;
   }
   std::ostream& log = options.quiet ? null_stream : out;
-  out << "sectio run: " << (def.title.empty() ? options.model_file : def.title) << "\n";
+  out << "sectio run: " << io::one_line(def.title.empty() ? options.model_file : def.title) << "\n";
   {
     const model::BeamModel info(def);
     out << "  " << info.beams().size() << " beam(s), " << info.elements().size()
