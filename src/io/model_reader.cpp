@@ -1536,18 +1536,19 @@ model::DynamicsDefinition Reader::dynamics(const YAML::Node& n, const std::strin
   // time
   d.end_time = time(require(m, "end_time", "a positive number"), key("end_time"));
   const YAML::Node tn = require(m, "time_step", "a positive number <= end_time");
-  d.time_step = time(tn, key("time_step"));
+  d.time_step = positive(tn, key("time_step"));
   if (d.time_step > d.end_time)
     fail(tn, key("time_step"),
          "expected a number in (0, end_time = " + shortest(d.end_time) + "], got " + tn.Scalar());
-  if (const YAML::Node* v = m.find("rho_inf")) {
-    d.rho_inf = number(*v, key("rho_inf"));
-    if (!(d.rho_inf >= 0 && d.rho_inf <= 1))
   if (const double steps = d.end_time / d.time_step; !(steps <= double(kMaxSteps) + 0.5))
     fail(tn, key("time_step"),
          "end_time / time_step = " + with_commas(steps) + " time steps, above the cap of " +
              with_commas(double(kMaxSteps)) + " steps of one run (docs/model-file.md \"Limits\"); "
              "give a larger time_step (at least " + shortest(d.end_time / double(kMaxSteps)) + ")");
+  time(tn, key("time_step"));  // (after the cap on the steps, which says what to give)
+  if (const YAML::Node* v = m.find("rho_inf")) {
+    d.rho_inf = number(*v, key("rho_inf"));
+    if (!(d.rho_inf >= 0 && d.rho_inf <= 1))
       fail(*v, key("rho_inf"), "expected a number in [0, 1], got " + v->Scalar());
   }
   if (const YAML::Node* v = m.find("adaptive")) d.adaptive = boolean(*v, key("adaptive"));

@@ -138,7 +138,7 @@ std::vector<Case> cases() {
       // exit 3)
       {"time_step 1e-200", dynamics("1e-200", "1e-200"), 14, "dynamics.end_time",
        "expected a time in 1e-100..1e100"},
-      {"time_step 1e-300 of end_time 1e-99", dynamics("1e-99", "1e-300"), 15,
+      {"time_step 1e-101 of end_time 1e-95", dynamics("1e-95", "1e-101"), 15,
        "dynamics.time_step", "expected a time in 1e-100..1e100"},
       {"end_time 1e300", dynamics("1e300", "1e300"), 14, "dynamics.end_time",
        "expected a time in 1e-100..1e100"},
