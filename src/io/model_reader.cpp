@@ -1560,15 +1560,15 @@ model::DynamicsDefinition Reader::dynamics(const YAML::Node& n, const std::strin
     if (d.min_step > d.time_step)
       fail(*v, key("min_step"),
            "expected a number <= time_step " + shortest(d.time_step) + ", got " + v->Scalar());
-  }
-  if (const YAML::Node* v = m.find("max_step")) {
-    d.max_step = time(*v, key("max_step"));
     // the default min_step is time_step / 1024: the same cap on the smallest steps
     if (const double steps = d.end_time / d.min_step; !(steps <= 1024.0 * double(kMaxSteps) + 0.5))
       fail(*v, key("min_step"),
            "end_time / min_step = " + with_commas(steps) + ", above the cap of 1024 x " +
                with_commas(double(kMaxSteps)) + " (docs/model-file.md \"Limits\"); give a "
                "larger min_step (at least " + shortest(d.end_time / (1024.0 * double(kMaxSteps))) + ")");
+  }
+  if (const YAML::Node* v = m.find("max_step")) {
+    d.max_step = time(*v, key("max_step"));
     if (d.max_step < d.time_step)
       fail(*v, key("max_step"),
            "expected a number >= time_step " + shortest(d.time_step) + ", got " + v->Scalar());
