@@ -250,6 +250,12 @@ NetworkParameters resolved(const NetworkParameters& in) {
     if (!(finite(v) && v > 0)) bad(key, "expected a positive number, got " + num(v));
   };
   if (p.fibres < 1) bad("fibres", "expected a positive integer, got " + std::to_string(p.fibres));
+  // The model file of 50,000 fibres is ~60 MB (1.2 kB a fibre at 6 elements), near the
+  // reader's 64 MiB limit; more would be generated for minutes and not be read back.
+  if (p.fibres > 50000)
+    bad("fibres", "expected at most 50,000 fibres (a cap on the generator's work: the model "
+                  "file of 50,000 fibres is ~60 MB, near the model reader's 64 MiB limit), got " +
+                      std::to_string(p.fibres));
   for (int k = 0; k < 3; ++k)
     if (!(finite(p.box[k]) && p.box[k] > 0))
       bad("box", "expected three positive numbers [Lx, Ly, Lz], got " + vec(p.box));

@@ -11,7 +11,6 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -269,12 +268,17 @@ TEST(HostileMessages, NonFiniteSectionPairSaysWhatHappened) {
 }
 
 // `generate --fibres 100000000` blamed `--max-draws: ... got -1474835480`, an option not
-// given: the default 200 N + 1000 overflowed an int.
-TEST(HostileMessages, DefaultMaxDrawsOfManyFibresDoesNotOverflow) {
+// given (the default 200 N + 1000 overflowed an int): now the fibres' own cap.
+TEST(HostileMessages, ManyFibresAreRefusedAtFibresNotAtMaxDraws) {
   model::NetworkParameters p;
   p.fibres = 100000000;
-  const model::NetworkParameters r = model::resolved(p);
-  EXPECT_EQ(r.max_draws, std::numeric_limits<int>::max());
-  p.fibres = 1000;
-  EXPECT_EQ(model::resolved(p).max_draws, 201000);
+  try {
+    model::resolved(p);
+    FAIL() << "no error";
+  } catch (const model::NetworkParameterError& e) {
+    const std::string w = e.what();
+    EXPECT_EQ(w.rfind("fibres: expected at most 50,000 fibres", 0), 0u) << w;
+  }
+  p.fibres = 50000;
+  EXPECT_EQ(model::resolved(p).max_draws, 200 * 50000 + 1000);
 }

@@ -2,6 +2,7 @@
 true, exit 2, one error line, nothing written.
 
 - `generate --seed` -1, 2^64 and 1e23 used to run with seed 2^64 - 1;
+- `generate --fibres 100000000` blamed `--max-draws ... -1474835480`, an option not given;
 - `generate --linear-solver 'bogus}'` exited 0 with a model file the reader rejects;
 - `sectio plot` on a folder with a garbage result.json printed a Python traceback.
 
@@ -29,11 +30,15 @@ def error_lines(p):
 
 def check_generate_refused(option_args, option, fragment):
     with tempfile.TemporaryDirectory() as tmp:
-        p = run(["generate", "network", "-n", "5", "-q", "-o", "net.yaml"] + option_args, tmp)
+        fibres = [] if "--fibres" in option_args else ["-n", "5"]
+        p = run(["generate", "network", "-q", "-o", "net.yaml"] + fibres + option_args, tmp)
         assert p.returncode == 2, (option_args, p.returncode, p.stderr)
         lines = error_lines(p)
         assert len(lines) == 1, (option_args, p.stderr)
-        assert lines[0].startswith(option + ":"), (option_args, lines[0])
+        # CLI11's own check, or the generator's ("sectio generate network: --fibres: ...")
+        assert (lines[0].startswith(option + ":") or
+                lines[0].startswith("sectio generate network: " + option + ":")), \
+            (option_args, lines[0])
         assert fragment in lines[0], (option_args, lines[0])
         assert not os.path.exists(os.path.join(tmp, "net.yaml")), option_args
         assert p.stdout == "", p.stdout
@@ -50,6 +55,11 @@ def test_seed_at_the_top_of_the_range_is_taken():
         p = run(["generate", "network", "-n", "5", "-q", "--seed", "18446744073709551615"], tmp)
         # five fibres do not connect the grips: the generator's own message, with the seed
         assert "seed 18446744073709551615" in p.stderr, p.stderr
+
+
+def test_too_many_fibres_are_refused_at_fibres():
+    # was: "--max-draws: expected a positive integer, got -1474835480" (an option not given)
+    check_generate_refused(["--fibres", "100000000"], "--fibres", "expected at most 50,000 fibres")
 
 
 def test_linear_solver_the_reader_refuses_is_refused_by_generate():
