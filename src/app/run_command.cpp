@@ -8,10 +8,12 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <algorithm>
 #include <cstdint>
 #include <sstream>
 
+#include "app/checkpoint.hpp"
 #include "app/progress.hpp"
 #include "app/work_estimate.hpp"
 #include "io/input_limits.hpp"
@@ -21,6 +23,7 @@
 #include "solve/distributed.hpp"
 #include "solve/dynamic_solver.hpp"
 #include "solve/static_solver.hpp"
+#include "solve/stop.hpp"
 
 namespace sectio::app {
 namespace {
@@ -40,90 +43,7 @@ struct NullBuffer : std::streambuf {
   int overflow(int c) override { return c; }
 };
 
-// ---- restart ---------------------------------------------------------------------------
-// result.json gains a block "restart" (docs/model-file.md, "Results"): the last converged
-// nodal state at full precision (JSON numbers round-trip doubles exactly), load factor,
-// step number and the step size after cut-backs, so that --restart repeats the arithmetic
-// of an uninterrupted run bit for bit.
-
-nlohmann::json restart_json(const solve::StaticSolution& sol, const std::string& model_hash) {
-  nlohmann::json nodes = nlohmann::json::array();
-  for (std::size_t a = 0; a < sol.state.x.size(); ++a) {
-    const Eigen::Vector3d& x = sol.state.x[a];
-    const Eigen::Quaterniond& q = sol.state.q[a];
-    nodes.push_back({x.x(), x.y(), x.z(), q.w(), q.x(), q.y(), q.z()});
-  }
-  const int step = sol.result.steps.empty() ? 0 : sol.result.steps.back().step;
-  nlohmann::json r = {{"version", 1},
-                      {"step", step},
-                      {"load_factor", sol.load_factor},
-                      {"step_size", sol.step_size},
-                      {"model_hash", model_hash},
-                      {"nodes", nodes},
-                      {"multipliers", std::vector<double>(sol.state.lambda.data(),
-                                                          sol.state.lambda.data() +
-                                                              sol.state.lambda.size())}};
-  // Phases and arc length: where the run is, and what orients the next predictor.
-  const solve::RestartPoint& next = sol.next;
-  if (next.phase > 0) r["phase"] = next.phase;
-  if (next.arc0 > 0) {
-    r["arc0"] = next.arc0;
-    r["direction"] = std::vector<double>(next.direction.data(),
-                                         next.direction.data() + next.direction.size());
-    r["direction_load"] = next.direction_load;
-    r["control_sign"] = next.control_sign;
-  }
-  return r;
-}
-
-solve::RestartPoint read_restart(const std::string& path, const std::string& model_hash) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot restart: " + path + " does not exist (run without --restart first)");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const std::exception& e) {
-    throw std::runtime_error("cannot restart: " + path + " is not valid JSON: " + e.what());
-  }
-  if (!j.contains("restart") || !j["restart"].is_object())
-    throw std::runtime_error("cannot restart: " + path + " has no \"restart\" block");
-  solve::RestartPoint p;
-  try {
-    const nlohmann::json& r = j.at("restart");
-    const std::string saved_hash = r.value("model_hash", std::string());
-    if (!model_hash.empty() && !saved_hash.empty() && saved_hash != model_hash)
-      throw std::runtime_error("the model file changed since the run that wrote it");
-    p.step = r.at("step").get<int>();
-    p.load_factor = r.at("load_factor").get<double>();
-    p.step_size = r.at("step_size").get<double>();
-    for (const auto& n : r.at("nodes")) {
-      if (n.size() != 7) throw std::runtime_error("a node needs [x, y, z, qw, qx, qy, qz]");
-      p.state.x.emplace_back(n[0].get<double>(), n[1].get<double>(), n[2].get<double>());
-      p.state.q.emplace_back(n[3].get<double>(), n[4].get<double>(), n[5].get<double>(),
-                             n[6].get<double>());
-    }
-    p.phase = r.value("phase", 0);
-    if (r.contains("arc0")) {
-      p.arc0 = r.at("arc0").get<double>();
-      const auto d = r.at("direction").get<std::vector<double>>();
-      p.direction = Eigen::Map<const Eigen::VectorXd>(d.data(), Eigen::Index(d.size()));
-      p.direction_load = r.at("direction_load").get<double>();
-      p.control_sign = r.at("control_sign").get<double>();
-    }
-    if (r.contains("multipliers")) {
-      const auto m = r.at("multipliers").get<std::vector<double>>();
-      p.state.lambda = Eigen::Map<const Eigen::VectorXd>(m.data(), Eigen::Index(m.size()));
-    }
-    for (const auto& s : j.at("steps")) p.history.push_back(io::step_from_json(s));
-  } catch (const std::exception& e) {
-    throw std::runtime_error("cannot restart from " + path + ": " + e.what());
-  }
-  if (!p.history.empty() && p.history.back().step != p.step)
-    throw std::runtime_error("cannot restart from " + path + ": step history ends at step " +
-                             std::to_string(p.history.back().step) + ", restart block at " +
-                             std::to_string(p.step));
-  return p;
-}
+// ---- restart: app/checkpoint.hpp (restart blocks, checkpoints, reading them back) ----
 
 // DataSet lines of an existing .pvd, to keep the earlier steps' entries on restart.
 std::vector<std::string> pvd_entries(const std::string& path) {
@@ -172,8 +92,9 @@ RunOutcome run_model_definition(const model::ModelDefinition& def, const std::st
   std::unique_ptr<dynamics::DynamicModel> dyn;
   solve::DynamicSolverOptions dynamic_options;
   solve::StaticSolverOptions solver_options;
-  std::unique_ptr<solve::RestartPoint> restart;
+  std::optional<SavedRun> saved;
   std::vector<std::string> earlier_pvd;
+  solve::clear_stop();
   try {
     // Before anything is allocated: a model that cannot fit fails now, with an estimate.
     if (const std::string m = memory_problem(def); !m.empty()) throw std::runtime_error(m);
@@ -190,9 +111,6 @@ RunOutcome run_model_definition(const model::ModelDefinition& def, const std::st
     solver_options.stop_after_steps = control.stop_after_steps;
     solver_options.validate();
     if (def.dynamics) {
-      if (control.restart)
-        throw std::runtime_error("--restart of a dynamic run is not supported (the history "
-                                 "of the inertia points is not stored); run it again");
       dyn = std::make_unique<dynamics::DynamicModel>(*fe, def);
       dynamic_options = solve::DynamicSolverOptions::from(def, *fe);
       dynamic_options.stop_after_steps = control.stop_after_steps;
@@ -200,30 +118,40 @@ RunOutcome run_model_definition(const model::ModelDefinition& def, const std::st
     }
     if (control.restart) {
       if (out_dir.empty()) throw std::runtime_error("--restart needs the output directory");
-      restart = std::make_unique<solve::RestartPoint>(
-          read_restart(out_dir + "/result.json", control.model_hash));
-      if (static_cast<int>(restart->state.x.size()) != fe->num_nodes())
-        throw std::runtime_error("cannot restart from " + out_dir + "/result.json: it holds " +
-                                 std::to_string(restart->state.x.size()) +
-                                 " nodes, the model has " + std::to_string(fe->num_nodes()));
+      saved = read_saved_run(out_dir, control.model_hash);
+      if (bool(saved->dynamics) != bool(def.dynamics))
+        throw std::runtime_error("cannot restart from " + saved->source + ": it was written by a " +
+                                 (saved->dynamics ? "dynamic" : "static") + " run, the model is " +
+                                 (def.dynamics ? "dynamic" : "static"));
+      const std::size_t nodes =
+          saved->dynamics ? saved->dynamics->state.x.size() : saved->statics->state.x.size();
+      if (static_cast<int>(nodes) != fe->num_nodes())
+        throw std::runtime_error("cannot restart from " + saved->source + ": it holds " +
+                                 std::to_string(nodes) + " nodes, the model has " +
+                                 std::to_string(fe->num_nodes()));
       earlier_pvd = pvd_entries(out_dir + "/sectio.pvd");
     }
   } catch (const std::exception& e) {
     outcome.status = kBadInput;
-    outcome.error = e.what();
+    outcome.error = describe_exception(e, "", "building the model");  // bad_alloc: out of memory
     return outcome;
   }
   std::unique_ptr<io::VtuSeriesWriter> vtu;
+  std::unique_ptr<Checkpointer> checkpoint;
   if (!out_dir.empty()) {
     try {
       std::filesystem::create_directories(out_dir);
+      // A restart point after every converged step (and the files of an earlier run gone).
+      const std::vector<model::StepRecord>* history =
+          !saved ? nullptr : saved->dynamics ? &saved->dynamics->steps : &saved->statics->history;
+      checkpoint = std::make_unique<Checkpointer>(out_dir, control.model_hash, history);
       if (def.output.vtu) {
         vtu = std::make_unique<io::VtuSeriesWriter>(out_dir, "sectio");
         vtu->set_write_surface(def.output.surface);
       }
     } catch (const std::exception& e) {
       outcome.status = kOutputFailed;
-      outcome.error = "cannot create output directory '" + out_dir + "': " + e.what();
+      outcome.error = "cannot write into the output directory '" + out_dir + "': " + e.what();
       return outcome;
     }
   }
@@ -231,6 +159,13 @@ RunOutcome run_model_definition(const model::ModelDefinition& def, const std::st
   const int every = std::max(1, def.output.every);
   int last_written = -1;
   std::string write_error;
+  // The first output error stops the solve (solve/stop.hpp): the steps after it could not
+  // be kept anyway. result.json is still written if it can be.
+  auto output_failed = [&](const std::exception& e) {
+    if (!write_error.empty()) return;
+    write_error = describe_exception(e, "-", "writing the results");  // bad_alloc: out of memory
+    solve::request_stop("stopped: writing the results failed (" + write_error + ")");
+  };
   // Phases and arc length: the load factor is not monotone over the run, so the .pvd
   // timestep is the step number and the progress counts the phases.
   const bool by_step = !def.phases.empty() ||
@@ -250,7 +185,14 @@ RunOutcome run_model_definition(const model::ModelDefinition& def, const std::st
       lf = rec.step;
     }
     progress.step(rec, progress_value);
-    if (!vtu || !write_error.empty()) return;
+    if (!write_error.empty()) return;
+    try {
+      if (checkpoint) checkpoint->step(rec);
+    } catch (const std::exception& e) {
+      output_failed(e);
+      return;
+    }
+    if (!vtu) return;
     const bool last = progress_value >= 1.0 - 1e-12;
     if (rec.step % every != 0 && !last) return;
     try {
@@ -268,27 +210,47 @@ RunOutcome run_model_definition(const model::ModelDefinition& def, const std::st
       merge_pvd(vtu->pvd_path(), earlier_pvd);
       last_written = rec.step;
     } catch (const std::exception& e) {
-      write_error = e.what();
+      output_failed(e);
     }
   };
+  auto save = [&](const auto& point) {
+    if (!checkpoint || !write_error.empty()) return;
+    try {
+      checkpoint->save(point);
+    } catch (const std::exception& e) {
+      output_failed(e);
+    }
+  };
+  const solve::CheckpointObserver on_static_checkpoint = save;
+  const solve::DynamicCheckpointObserver on_dynamic_checkpoint = save;
   solve::StaticSolution sol;
+  nlohmann::json restart;
   try {
     if (dyn) {
-      solve::DynamicSolution d = solve::solve_dynamic(*fe, *dyn, dynamic_options, log, on_step);
+      solve::DynamicSolution d =
+          solve::solve_dynamic(*fe, *dyn, dynamic_options, log, on_step,
+                               saved ? &*saved->dynamics : nullptr, on_dynamic_checkpoint);
+      d.next.state = d.state;
+      restart = restart_block(d.next, control.model_hash);
       sol.result = std::move(d.result);
       sol.state = std::move(d.state);
       sol.load_factor = dynamic_options.load_factor(d.time);
       sol.step_size = 0;
     } else {
-      sol = solve::solve_static(*fe, solver_options, log, on_step, restart.get());
+      sol = solve::solve_static(*fe, solver_options, log, on_step,
+                                saved ? &*saved->statics : nullptr, on_static_checkpoint);
+      sol.next.state = sol.state;
+      restart = restart_block(sol.next, control.model_hash);
+      sol.next.state = {};
     }
-  } catch (const std::exception& e) {  // an inconsistent restart point
+  } catch (const std::invalid_argument& e) {  // a restart point the solver refuses
     outcome.status = kBadInput;
-    outcome.error = e.what();
+    std::string why = e.what();
+    if (why.rfind("restart: ", 0) == 0) why.erase(0, 9);
+    outcome.error = saved ? "cannot restart from " + saved->source + ": " + why : why;
     return outcome;
   }
   progress.finish();
-  const nlohmann::json restart_block = restart_json(sol, control.model_hash);
   outcome.result = std::move(sol.result);
   outcome.result.title = def.title;
   outcome.result.final_state = fe->snapshot(sol.state, def.output.subdivisions);
@@ -308,16 +270,24 @@ RunOutcome run_model_definition(const model::ModelDefinition& def, const std::st
                         outcome.result.couplings);
         merge_pvd(vtu->pvd_path(), earlier_pvd);
       }
-      if (!write_error.empty()) throw std::runtime_error(write_error);
+    } catch (const std::exception& e) {
+      output_failed(e);
+    }
+    try {
+      // result.json also after an output error (the series may be what failed).
       nlohmann::json result = io::result_to_json(outcome.result);
-      result["restart"] = restart_block;
+      result["restart"] = restart;
       io::write_file_atomically(out_dir + "/result.json", result.dump(1) + "\n");
       if (def.dynamics)
         io::write_file_atomically(out_dir + "/history.csv", io::history_csv(outcome.result));
-      if (vtu) outcome.pvd_path = vtu->pvd_path();
+      if (checkpoint) checkpoint->finish();
+      if (vtu && write_error.empty()) outcome.pvd_path = vtu->pvd_path();
     } catch (const std::exception& e) {
+      if (write_error.empty()) write_error = describe_exception(e, "-", "writing the results");
+    }
+    if (!write_error.empty()) {
       outcome.status = kOutputFailed;
-      outcome.error = "writing results to '" + out_dir + "': " + e.what();
+      outcome.error = "writing results to '" + out_dir + "': " + write_error;
       return outcome;
     }
   }
@@ -354,8 +324,9 @@ int run_model(const RunOptions& options, std::ostream& out, std::ostream& err) {
       dynamics::DynamicModel dyn_check(check, def);
       solve::DynamicSolverOptions::from(def, check).validate();
     }
-  } catch (const std::exception& e) {
-    err << "error: " << e.what() << "\n";
+  } catch (const std::exception& e) {  // bad_alloc etc.: "FILE: out of memory while ..."
+    err << "error: " << describe_exception(e, options.model_file, "reading and checking the model")
+        << "\n";
     return kBadInput;
   }
   std::string dir = options.out_dir;
@@ -405,6 +376,8 @@ int run_model(const RunOptions& options, std::ostream& out, std::ostream& err) {
           << "PETSc solves\n";
   }
   // Progress: a bar on a terminal, plain lines otherwise; --quiet keeps only the progress.
+  // SIGINT/SIGTERM end the run after its last converged step, written (exit 5).
+  const solve::StopOnSignals stop_on_signals;
   const RunOutcome o = run_model_definition(def, dir, log, &out, control);
   if (o.status == kBadInput || o.status == kOutputFailed) {
     err << "error: " << o.error << "\n";
