@@ -362,10 +362,24 @@ std::unique_ptr<LinearSolver> make_solver(const PetscSettings& settings) {
   return std::make_unique<PetscSolver>(settings);
 }
 
+// PETSc's printing (the trial's -ksp_monitor, -ksp_view) silenced while one is alive.
+PetscErrorCode print_nothing(FILE*, const char[], va_list) { return 0; }
+class QuietOutput {
+ public:
+  QuietOutput() : saved_(PetscVFPrintf) { PetscVFPrintf = print_nothing; }
+  ~QuietOutput() { PetscVFPrintf = saved_; }
+  QuietOutput(const QuietOutput&) = delete;
+  QuietOutput& operator=(const QuietOutput&) = delete;
+
+ private:
+  PetscErrorCode (*saved_)(FILE*, const char[], va_list);
+};
+
 std::string options_problem(const PetscSettings& s) {
   if (s.options.empty()) return "";
   ensure_initialized();
   QuietErrors quiet;
+  QuietOutput silent;
   static std::atomic<int> counter{0};
   const std::string prefix = "sectiocheck" + std::to_string(++counter) + "_";
   // A trial solve of a 4 x 4 identity with these settings: setup and solve read every
