@@ -477,10 +477,12 @@ double Interaction::assemble(const NodalState& state, bool want_tangent,
       const LocalSystem& o = out[k - begin];
       if (!o.residual.allFinite() || !std::isfinite(o.energy) ||
           (want_tangent && !o.tangent.allFinite()))
-        throw std::domain_error("non-finite interaction '" + im.def.name + "' between beam '" +
-                                im.beam_names[im.beam_of[tasks[k].ea]] + "' and beam '" +
-                                im.beam_names[im.beam_of[tasks[k].eb]] +
-                                "' (sections too close for the law? see regularization)");
+        throw std::domain_error(
+            where_text(im.def.where) + "non-finite interaction '" + im.def.name +
+            "' between beam '" + im.beam_names[im.beam_of[tasks[k].ea]] + "' and beam '" +
+            im.beam_names[im.beam_of[tasks[k].eb]] +
+            "': sections too close for a singular law without regularization (x_reg, g_reg), "
+            "or the law's constants, densities and sizes overflow double precision");
       energy += o.energy;
       add(o);
     }
