@@ -62,7 +62,9 @@ std::string describe_exception(const std::exception& e, const std::string& file,
                                const std::string& what) {
   const Context c = context();
   const std::string w = while_(what.empty() ? c.what : what);
-  const std::string f = file.empty() ? (c.file.empty() ? "" : c.file + ": ") : file + ": ";
+  const std::string f = file == "-"   ? ""
+                        : file.empty() ? (c.file.empty() ? "" : c.file + ": ")
+                                       : file + ": ";
   if (dynamic_cast<const std::bad_alloc*>(&e))
     return f + "out of memory" + w +
            " (std::bad_alloc: an allocation failed; the memory this process may use, "
@@ -83,7 +85,9 @@ std::string describe_exception(const std::exception& e, const std::string& file,
     const std::string at = y->mark.is_null() ? std::string()
                                              : std::to_string(y->mark.line + 1) + ":" +
                                                    std::to_string(y->mark.column + 1) + ": ";
-    return (file.empty() ? f : file + ":") + at + "invalid YAML" + w + ": " + y->msg;
+    // "FILE:LINE:COL: invalid YAML ..." (or "FILE: invalid YAML ..." without a mark)
+    const std::string loc = at.empty() || f.empty() ? f + at : f.substr(0, f.size() - 1) + at;
+    return loc + "invalid YAML" + w + ": " + y->msg;
   }
   return *e.what() ? e.what() : typeid(e).name();
 }

@@ -39,9 +39,9 @@ class Activity {
 // The message for an exception of the run-time system (bad_alloc, length_error, ios_base::
 // failure, filesystem_error, nlohmann/yaml-cpp exceptions), without "error: ":
 // "FILE: out of memory while <what> (std::bad_alloc: ...)", "FILE: read/write error while
-// <what>: ...". Empty `file`/`what`: those of the innermost Activity, if any. Any other
-// std::exception (the commands' own input errors, which are located already) is returned as
-// its what() unchanged.
+// <what>: ...". Empty `file`/`what`: those of the innermost Activity, if any; file "-": none.
+// Any other std::exception (the commands' own input errors, which are located already) is
+// returned as its what() unchanged.
 std::string describe_exception(const std::exception& e, const std::string& file = "",
                                const std::string& what = "");
 

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "app/checkpoint.hpp"
+#include "app/command_guard.hpp"
 #include "app/progress.hpp"
 #include "app/work_estimate.hpp"
 #include "io/input_limits.hpp"
@@ -367,8 +368,12 @@ int run_model(const RunOptions& options, std::ostream& out, std::ostream& err) {
   }
   std::ostream& log = options.quiet ? null_stream : out;
   out << "sectio run: " << io::one_line(def.title.empty() ? options.model_file : def.title) << "\n";
+  std::string size;  // for the message of an exception (app/command_guard.hpp)
   {
+    const Activity building(options.model_file, "building the model");
     const model::BeamModel info(def);
+    size = std::to_string(info.elements().size()) + " elements, " +
+           std::to_string(info.num_dofs()) + " dofs";
     out << "  " << info.beams().size() << " beam(s), " << info.elements().size()
         << " elements, " << info.num_nodes() << " nodes, " << info.num_dofs() << " dofs\n";
     if (world.size > 1)
@@ -378,6 +383,7 @@ int run_model(const RunOptions& options, std::ostream& out, std::ostream& err) {
   // Progress: a bar on a terminal, plain lines otherwise; --quiet keeps only the progress.
   // SIGINT/SIGTERM end the run after its last converged step, written (exit 5).
   const solve::StopOnSignals stop_on_signals;
+  const Activity solving(options.model_file, "solving the model (" + size + ")");
   const RunOutcome o = run_model_definition(def, dir, log, &out, control);
   if (o.status == kBadInput || o.status == kOutputFailed) {
     err << "error: " << o.error << "\n";

@@ -1216,6 +1216,9 @@ model::InteractionDefinition Reader::interaction(
         const std::string which = d.pairs == P::Within
                                       ? "beam '" + p->name + "'"
                                       : "beams '" + p->name + "' and '" + q->name + "'";
+        // A table that cannot be read is the file's fault, not the beams': at `ssip.file`.
+        if (sn && d.ssip.kind == K::Table && sn->IsMap() && (*sn)["file"])
+          fail((*sn)["file"], child(sp, "file"), e.what());
         if (sn) fail(*sn, sp, std::string(e.what()) + " (" + which + ")");
         fail(n, sp, "ssip quadrature (the default): " + std::string(e.what()) + " (" + which + ")");
       }
