@@ -339,7 +339,9 @@ class Reader {
              "expected at most " + with_commas(double(cap)) + " " + what + " (a cap on the work "
              "of one run, docs/model-file.md \"Limits\"), got " + s);
     }
-    return integer_in(n, path, lo, cap);
+    const long v = integer(n, path);
+    if (v < lo) fail(n, path, "expected an integer >= " + std::to_string(lo) + ", got " + n.Scalar());
+    return static_cast<int>(v);
   }
   int integer_in(const YAML::Node& n, const std::string& path, long lo, long hi) const {
     const long v = integer(n, path);
