@@ -9,6 +9,7 @@
 #include <string>
 
 #include "app/run_command.hpp"
+#include "fuzz_table.hpp"
 #include "app/work_estimate.hpp"
 #include "io/model_reader.hpp"
 #include "model/beam_model.hpp"
@@ -17,14 +18,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string text(reinterpret_cast<const char*>(data), size);
   sectio::model::ModelDefinition def;
   try {
-    def = sectio::io::read_model_string(text, "fuzz.yaml");
+    // A file of the harness table's folder: `ssip: {type: table, file: table.json}` loads it.
+    def = sectio::io::read_model_string(text, fuzz_table_dir() + "/fuzz.yaml");
   } catch (const sectio::io::InputError&) {
     return 0;  // the expected answer to a malformed file
   }
   // Build the model only where it is small (the memory check of `sectio run` refuses
-  // big ones before building; here a smaller budget keeps the fuzzer fast).
-  const sectio::app::MemoryEstimate e = sectio::app::estimate_memory(def);
-  if (e.bytes > 64e6 || e.elements > 2000) return 0;
+  // big ones before building; here a smaller budget keeps the fuzzer fast). The bound on the
+  // molecule-pair evaluations of one assembly (fine resolutions, many pairs in range) is the
+  // harness's, not the library's (kMaxLawTermsPerAssembly = 1e13): at ~1e7 per second under
+  // ASan/UBSan, 2e6 keeps one execution far below libFuzzer's -timeout of 20 s.
+  const sectio::app::MemoryEstimate e = sectio::app::estimate_memory(def, 64e6);
+  if (e.bytes > 64e6 || e.elements > 2000 || e.law_terms > 2e6) return 0;
   try {
     const sectio::model::BeamModel m(def);
     Eigen::VectorXd f;

@@ -51,8 +51,9 @@ run_fuzz() {
       -fno-omit-frame-pointer $incs "$root/fuzz/$t.cpp" $libs -o "$bdir/$t" \
       || return 1
   done
-  # Seed corpora from examples/ (section files without `resolution`: the target skips
-  # fine resolutions, see fuzz_section.cpp).
+  # Seed corpora from examples/ as they are (fuzz_section.cpp bounds the work of fine
+  # resolutions and graded rules itself), plus a section and a model file that read the
+  # harness's table (fuzz/fuzz_table.hpp writes table.json).
   local corpus="$bdir/corpus"
   rm -rf "$corpus"
   mkdir -p "$corpus/fuzz_model_reader" "$corpus/fuzz_section"
@@ -60,8 +61,13 @@ run_fuzz() {
     case "$f" in */sections/*) ;; *) cp "$f" "$corpus/fuzz_model_reader/";; esac
   done
   for f in "$root"/examples/sections/*; do
-    grep -v -e resolution -e table -e graded "$f" > "$corpus/fuzz_section/$(basename "$f")" || true
+    cp "$f" "$corpus/fuzz_section/"
   done
+  sed -e '$a ssip: {type: table, file: table.json}' -e '/^resolution/d' \
+    "$root/examples/sections/disks_vdw_table.yaml" > "$corpus/fuzz_section/table_seed.yaml"
+  sed -e 's/^    ssip: quadrature$/    ssip: {type: table, file: table.json}/' \
+    -e '/^    potential:/d' -e '/^    resolution:/d' -e '/^    density:/d' \
+    "$root/examples/crossed_fibers_debye/circle.yaml" > "$corpus/fuzz_model_reader/table_seed.yaml"
   for t in fuzz_model_reader fuzz_section; do
     local reg="$root/fuzz/regressions/$t"
     if [ -d "$reg" ] && [ -n "$(ls -A "$reg" 2>/dev/null)" ]; then
