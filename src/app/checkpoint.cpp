@@ -128,9 +128,11 @@ json restart_block(const solve::DynamicRestartPoint& p, const std::string& model
 SavedRun read_saved_run(const std::string& out_dir, const std::string& model_hash) {
   namespace fs = std::filesystem;
   SavedRun saved;
-  const std::string checkpoint = (fs::path(out_dir) / kCheckpointName).string();
-  const std::string result = (fs::path(out_dir) / "result.json").string();
   std::error_code ec;
+  std::string checkpoint = (fs::path(out_dir) / kCheckpointName).string();
+  if (!fs::exists(checkpoint, ec))  // (killed between the two renames of save_block)
+    checkpoint = (fs::path(out_dir) / kPreviousCheckpointName).string();
+  const std::string result = (fs::path(out_dir) / "result.json").string();
   const bool from_checkpoint = fs::exists(checkpoint, ec);
   saved.source = from_checkpoint ? checkpoint : result;
   if (!from_checkpoint && !fs::exists(result, ec))
@@ -231,7 +233,8 @@ Checkpointer::Checkpointer(std::string out_dir, std::string model_hash,
   }
   if (!history) {
     // A fresh run: nothing of an earlier run into this folder may pass for this one's.
-    for (const char* name : {kCheckpointName, kCheckpointStepsName, "result.json", "history.csv"})
+    for (const char* name : {kCheckpointName, kPreviousCheckpointName, ".checkpoint.next.tmp",
+                             kCheckpointStepsName, "result.json", "history.csv"})
       remove_if_there(dir / name);
   } else {
     std::string text;
@@ -261,10 +264,25 @@ void Checkpointer::save_block(json block) {
                   {"version", 1},
                   {"records", records_},
                   {"restart", std::move(block)}};
-  // (Not synced: it survives a killed process, and an fsync per step would cost more than
-  // a small model's step: 300 steps 0.7 s -> 4.5 s on this machine's disk.)
-  io::write_file_atomically((std::filesystem::path(dir_) / kCheckpointName).string(),
-                            j.dump() + "\n", false);
+  // Not synced: it survives a killed process, and an fsync per step would cost more than a
+  // small model's step (300 steps 0.7 s -> 4.5 s on this machine's disk). Not renamed over
+  // the last checkpoint either: ext4 (auto_da_alloc) flushes the data of a file renamed
+  // over another, 0.5 ms per step on this disk; instead the last one moves aside to a free
+  // name and the new one takes its free name (two renames without a flush, 0.05 ms). At
+  // every moment one of the two holds a complete checkpoint.
+  namespace fs = std::filesystem;
+  const fs::path dir(dir_), now = dir / kCheckpointName, before = dir / kPreviousCheckpointName;
+  const std::string tmp = (dir / ".checkpoint.next.tmp").string();
+  remove_if_there(tmp);
+  io::write_file_atomically(tmp, j.dump() + "\n", false);
+  std::error_code ec;
+  if (fs::exists(now, ec)) {
+    remove_if_there(before);
+    fs::rename(now, before, ec);
+    if (ec) throw io::OutputError(before.string(), "cannot move the last checkpoint aside (" + ec.message() + ")");
+  }
+  fs::rename(tmp, now, ec);
+  if (ec) throw io::OutputError(now.string(), "cannot rename the checkpoint into place (" + ec.message() + ")");
 }
 
 void Checkpointer::save(const solve::RestartPoint& p) { save_block(restart_block(p, hash_)); }
@@ -278,6 +296,8 @@ void Checkpointer::finish() {
   steps_fd_ = -1;
   const std::filesystem::path dir(dir_);
   remove_if_there(dir / kCheckpointName);
+  remove_if_there(dir / kPreviousCheckpointName);
+  remove_if_there(dir / ".checkpoint.next.tmp");
   remove_if_there(dir / kCheckpointStepsName);
 }
 

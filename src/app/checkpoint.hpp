@@ -4,7 +4,8 @@
 // the step in progress, and read back by --restart.
 //
 // In the output folder, while a run goes on:
-//   checkpoint.json          the restart block of the last converged step (atomic rename)
+//   checkpoint.json          the restart block of the last converged step (atomic rename;
+//                            checkpoint.previous.json the one before, while it is replaced)
 //   checkpoint_steps.jsonl   one step record per line, appended after each step
 // At the end of a run (converged, failed, interrupted) result.json carries the same restart
 // block and the checkpoint files are removed. --restart reads checkpoint.json when it is
@@ -21,6 +22,8 @@
 namespace sectio::app {
 
 inline constexpr const char* kCheckpointName = "checkpoint.json";
+// The checkpoint before it, kept while the next one is renamed into place (see save_block).
+inline constexpr const char* kPreviousCheckpointName = "checkpoint.previous.json";
 inline constexpr const char* kCheckpointStepsName = "checkpoint_steps.jsonl";
 
 // The "restart" block of result.json and checkpoint.json: the state at full precision

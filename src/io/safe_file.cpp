@@ -212,7 +212,8 @@ bool is_run_output_name(const std::string& n) {
   };
   // The checkpoint names are app/checkpoint.hpp's kCheckpointName, kCheckpointStepsName.
   return n == "result.json" || n == "history.csv" || n == "sectio.pvd" || n == kOutputLockName ||
-         n == "checkpoint.json" || n == "checkpoint_steps.jsonl" ||
+         n == "checkpoint.json" || n == "checkpoint.previous.json" ||
+         n == "checkpoint_steps.jsonl" ||
          (starts("sectio_") && ends(".vtu"));
 }
 

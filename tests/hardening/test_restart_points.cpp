@@ -157,6 +157,7 @@ class RestartPoints : public ::testing::Test {
       EXPECT_FALSE(n.size() > 4 && n.compare(n.size() - 4, 4, ".tmp") == 0) << n << " left in " << o;
       EXPECT_NE(n, "checkpoint.json") << "checkpoint left in " << o << " after a finished run";
       EXPECT_NE(n, "checkpoint_steps.jsonl") << "checkpoint steps left in " << o;
+      EXPECT_NE(n, "checkpoint.previous.json") << "checkpoint left in " << o;
     }
   }
 
@@ -195,6 +196,24 @@ TEST_F(RestartPoints, KillNineInLoadSteppingLosesAtMostTheStepInProgress) {
   // output, checkpoint write).
   for (long n : {3L, 41L, 97L})
     EXPECT_EQ(kill_and_restart(model, full, "kill" + std::to_string(n), n, SIGKILL), 128 + SIGKILL);
+}
+
+TEST_F(RestartPoints, KilledBetweenTheCheckpointsRenamesRestartsFromThePreviousOne) {
+  // The checkpoint moves aside to checkpoint.previous.json before the next one takes its
+  // name: a kill between the two renames leaves only the previous one, one step behind.
+  const std::string model = write_model("rollup.yaml", rollup_model(150));
+  const std::string full = out("full"), o = out("o");
+  ASSERT_EQ(run({"run", model, "--out", full, "--quiet"}), 0) << text("run.err");
+  const pid_t pid = start({"run", model, "--out", o, "--quiet"}, "o");
+  ASSERT_TRUE(wait_for_records(o, 30));
+  ::kill(pid, SIGKILL);
+  ASSERT_EQ(finish(pid), 128 + SIGKILL);
+  fs::remove(fs::path(o) / "checkpoint.previous.json");
+  fs::rename(fs::path(o) / "checkpoint.json", fs::path(o) / "checkpoint.previous.json");
+  EXPECT_EQ(run({"run", model, "--out", o, "--quiet", "--restart"}, "restart"), 0)
+      << text("restart.err");
+  expect_same_run(full, o);
+  expect_no_leftovers(o);
 }
 
 TEST_F(RestartPoints, KillNineInArcLengthRestartsBitForBit) {
