@@ -365,15 +365,17 @@ void estimate_interactions(const model::ModelDefinition& def, MemoryEstimate& e,
   };
   for (const model::InteractionDefinition& d : def.interactions) {
     std::vector<int> ids;
+    bool unknown_beam = false;  // the model build reports it
     if (d.pairs == P::All) {
       for (std::size_t b = 0; b < def.beams.size(); ++b) ids.push_back(int(b));
     } else {
       for (const std::string& name : {d.beam_a, d.pairs == P::Between ? d.beam_b : d.beam_a}) {
         const auto it = beam_index.find(name);
-        if (it == beam_index.end()) return;  // the model build reports it
-        if (ids.empty() || ids.back() != it->second) ids.push_back(it->second);
+        if (it == beam_index.end()) unknown_beam = true;
+        else if (ids.empty() || ids.back() != it->second) ids.push_back(it->second);
       }
     }
+    if (unknown_beam || ids.empty()) continue;
     const double pts = double(std::max(1, d.points) * std::max(1, d.segments));
     double ne_sum = 0, ne_sq = 0, dofs_mean = 0, max_radius = 0;
     for (int b : ids) {
