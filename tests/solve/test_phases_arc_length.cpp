@@ -273,13 +273,14 @@ TEST(ArcLength, RestartRepeatsTheUninterruptedRunBitForBit) {
   std::filesystem::remove_all(dir);
   std::ostringstream log;
   app::RunControl whole;
+  whole.model_hash = "arch";  // (sectio run: the model file's fingerprint; a restart needs it)
   const app::RunOutcome a = app::run_model_definition(d, (dir / "a").string(), log, nullptr, whole);
   ASSERT_EQ(a.status, app::kConverged) << a.error;
-  app::RunControl first;
+  app::RunControl first = whole;
   first.stop_after_steps = 5;
   const app::RunOutcome b1 = app::run_model_definition(d, (dir / "b").string(), log, nullptr, first);
   ASSERT_EQ(b1.status, app::kInterrupted) << b1.error;
-  app::RunControl again;
+  app::RunControl again = whole;
   again.restart = true;
   const app::RunOutcome b = app::run_model_definition(d, (dir / "b").string(), log, nullptr, again);
   ASSERT_EQ(b.status, app::kConverged) << b.error;
@@ -307,10 +308,12 @@ TEST(Phases, RestartContinuesInThePhaseItStopped) {
   const app::RunOutcome a = app::run_model_definition(d, (dir / "a").string(), log, nullptr, {});
   ASSERT_EQ(a.status, app::kConverged) << a.error;
   app::RunControl first;
+  first.model_hash = "two beams";  // (sectio run: the model file's fingerprint)
   first.stop_after_steps = 4;
   ASSERT_EQ(app::run_model_definition(d, (dir / "b").string(), log, nullptr, first).status,
             app::kInterrupted);
-  app::RunControl again;
+  app::RunControl again = first;
+  again.stop_after_steps = 0;
   again.restart = true;
   const app::RunOutcome b = app::run_model_definition(d, (dir / "b").string(), log, nullptr, again);
   ASSERT_EQ(b.status, app::kConverged) << b.error;
