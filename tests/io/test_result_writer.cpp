@@ -251,14 +251,16 @@ TEST(AtomicWrite, ReplacesWholeFileAndLeavesNoTemporary) {
   // a reader that opened the old file keeps reading the old, complete content: the new
   // file arrives by rename, never by overwriting in place
   std::ifstream old_reader(path);
-  std::ofstream(path + ".tmp") << "stale temporary of an interrupted run";
+  // A file at the old fixed temporary name is not ours (it may be a planted link): it is
+  // left alone, and the write's own uniquely named temporary is gone afterwards.
+  std::ofstream(path + ".tmp") << "someone else's file";
   sectio::io::write_file_atomically(path, "short\n");
   EXPECT_EQ(slurp(path), "short\n");
   std::stringstream old;
   old << old_reader.rdbuf();
   EXPECT_EQ(old.str(), std::string(100000, 'a'));
-  EXPECT_FALSE(fs::exists(path + ".tmp"));
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
+  EXPECT_EQ(slurp(path + ".tmp"), "someone else's file");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 2);
 
   // unwritable target: an exception, and neither file nor temporary appears
   const std::string bad = (dir / "missing_dir" / "g.txt").string();
