@@ -339,16 +339,16 @@ TEST(ModelReaderInteractions, TableFileIsTakenFromTheModelFolderAndChecked) {
   EXPECT_EQ(std::filesystem::path(m.interactions[0].ssip.table_file), dir / "vdw_table.json");
   EXPECT_FALSE(m.interactions[0].reference_offset);
 
-  // a missing table is an error at the ssip line, through the law factory
+  // a missing table is an error at the file key of the ssip line (issue 20.3)
   std::filesystem::remove(dir / "vdw_table.json");
   try {
     read_model_file(file);
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(e.where().line, ssip_line) << e.what();
-    EXPECT_EQ(e.where().column, 11) << e.what();
-    EXPECT_EQ(e.key_path(), "interactions[0].ssip") << e.what();
-    EXPECT_NE(e.message().find("(beams 'fiberA' and 'fiberB')"), std::string::npos) << e.what();
+    EXPECT_EQ(e.where().column, 31) << e.what();  // the value of `file:`
+    EXPECT_EQ(e.key_path(), "interactions[0].ssip.file") << e.what();
+    EXPECT_NE(e.message().find("does not exist"), std::string::npos) << e.what();
     EXPECT_NE(e.message().find("vdw_table.json"), std::string::npos) << e.what();
   }
   std::filesystem::remove_all(dir);

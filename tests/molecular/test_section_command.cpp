@@ -261,7 +261,7 @@ TEST(SectionCommand, SsipBadChoicesNameTheKeyAndExitTwo) {
       {disks + pose + "ssip: multipole\n", "ssip", "unknown ssip law"},
       {disks + pose + "ssip: {type: large_separation, terms: 1}\n", "ssip.terms", "must be 0"},
       {disks + pose + "ssip: table\n", "ssip", "file"},
-      {disks + pose + "ssip: {type: table, file: /nonexistent/t.json}\n", "ssip.file", "cannot open"},
+      {disks + pose + "ssip: {type: table, file: /nonexistent/t.json}\n", "ssip.file", "does not exist"},
       {"section1: {shape: ellipse, a: 0.5, b: 0.3}\nsection2: {shape: circle, radius: 0.4}\n"
        "law: {type: power, k: -1, m: 6}\n" + pose + "ssip: large_separation\n",
        "ssip", "circular"},

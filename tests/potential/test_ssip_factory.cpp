@@ -96,7 +96,7 @@ TEST(SsipFactory, WrongCombinationsAreRefusedWithAMessage) {
        kDisk1, "single power law"},
       {reg_quad, kDisk1, "small_gap only"},
       {reg_zero, kDisk1, "g_reg must be"},
-      {table, kDisk1, "cannot open"},
+      {table, kDisk1, "does not exist"},
       {quad, kDisk1, "positive definite"},
   };
   for (const Bad& b : bad) {
