@@ -1,4 +1,5 @@
 #include "dynamics/dynamic_model.hpp"
+#include "model/parallel_errors.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -151,8 +152,9 @@ void DynamicModel::assemble(const model::NodalState& state, double h, Eigen::Vec
   const int ne = static_cast<int>(elements_.size());
   std::vector<Eigen::VectorXd> r(ne);
   std::vector<Eigen::MatrixXd> k(insert ? ne : 0);
+  model::ParallelErrors errors;
 #pragma omp parallel for schedule(static) if (ne >= 32)
-  for (int e = 0; e < ne; ++e) {
+  for (int e = 0; e < ne; ++e) try {
     std::vector<Vec3> x;
     std::vector<Mat3> R;
     element_state(e, state, x, R);
@@ -166,7 +168,10 @@ void DynamicModel::assemble(const model::NodalState& state, double h, Eigen::Vec
     } else {
       elements_[e].add_inertia(x, R, mass_[e], h, ga_, r[e], K);
     }
+  } catch (...) {
+    errors.keep(e);
   }
+  errors.rethrow();
   std::vector<int> dofs;
   for (int e = 0; e < ne; ++e) {
     const auto& nodes = model_.elements()[e].nodes;

@@ -1,4 +1,5 @@
 #include "model/beam_model.hpp"
+#include "model/parallel_errors.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -280,8 +281,9 @@ double BeamModel::assemble_internal(const NodalState& state, Eigen::VectorXd& f_
   std::vector<Eigen::VectorXd> r(ne);
   std::vector<Eigen::MatrixXd> k(insert ? ne : 0);
   std::vector<double> energy(ne, 0.0);
+  ParallelErrors errors;
 #pragma omp parallel for schedule(static) if (ne >= 32)
-  for (int e = 0; e < ne; ++e) {
+  for (int e = 0; e < ne; ++e) try {
     const ModelElement& me = elements_[e];
     const std::size_t n = me.nodes.size();
     std::vector<Eigen::Vector3d> xe(n);
@@ -296,7 +298,10 @@ double BeamModel::assemble_internal(const NodalState& state, Eigen::VectorXd& f_
       continue;
     }
     energy[e] = me.element.residual(xe, re, r[e], insert ? &k[e] : nullptr);
+  } catch (...) {
+    errors.keep(e);
   }
+  errors.rethrow();
   // Non-finite element output is reported here, at the first element (in element order,
   // independent of threads) where it appears, so that the Newton report can name it
   // instead of a NaN spreading through the whole system.

@@ -1,4 +1,5 @@
 #include "model/interactions.hpp"
+#include "model/parallel_errors.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -374,16 +375,26 @@ double Interaction::assemble(const NodalState& state, bool want_tangent,
       Task t{g.ea, g.eb, g.xa, g.xb, &g.terms, {}};
       tasks.push_back(std::move(t));
     }
+    ParallelErrors errors;
 #pragma omp parallel for schedule(static) if (np >= 32)
-    for (int k = 0; k < np; ++k) views[im.participants[k]] = view_of(im.participants[k]);
+    for (int k = 0; k < np; ++k) try {
+      views[im.participants[k]] = view_of(im.participants[k]);
+    } catch (...) {
+      errors.keep(k);
+    }
+    errors.rethrow();
   } else {
+    ParallelErrors errors;
 #pragma omp parallel for schedule(static) if (np >= 32)
-    for (int k = 0; k < np; ++k) {
+    for (int k = 0; k < np; ++k) try {
       const int ge = im.participants[k];
       views[ge] = view_of(ge);
       for (const auto& p : im.rule[ge])
         kin[ge].push_back(els[ge].element.section(views[ge].x, views[ge].R, p.xi));
+    } catch (...) {
+      errors.keep(k);
     }
+    errors.rethrow();
     // Pair search on boxes around the sample points, enlarged by half the cutoff: two
     // sections closer than the cutoff lie in overlapping boxes.
     std::vector<std::pair<int, int>> pairs;
@@ -448,8 +459,9 @@ double Interaction::assemble(const NodalState& state, bool want_tangent,
   double energy = 0;
   for (int begin = 0; begin < nt; begin += kBlock) {
     const int end = std::min(nt, begin + kBlock);
+    ParallelErrors errors;
 #pragma omp parallel for schedule(dynamic, 4) if (end - begin >= 16)
-    for (int k = begin; k < end; ++k) {
+    for (int k = begin; k < end; ++k) try {
       Task& t = tasks[k];
       LocalSystem& o = out[k - begin];
       o = LocalSystem{};  // integrate_pairs adds into a fresh system
@@ -472,7 +484,10 @@ double Interaction::assemble(const NodalState& state, bool want_tangent,
                                              o, la.empty() ? nullptr : &la[k],
                                              la.empty() ? nullptr : &lb[k]);
       o.dofs = dofs_of(t.ea, t.eb);
+    } catch (...) {
+      errors.keep(k);
     }
+    errors.rethrow();
     for (int k = begin; k < end; ++k) {
       const LocalSystem& o = out[k - begin];
       if (!o.residual.allFinite() || !std::isfinite(o.energy) ||

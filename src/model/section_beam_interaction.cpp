@@ -1,4 +1,5 @@
 #include "model/section_beam_interaction.hpp"
+#include "model/parallel_errors.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -162,8 +163,9 @@ double SectionBeamInteraction::assemble(const NodalState& state, bool want_tange
   const int np = int(im.participants.size());
   std::vector<interaction::ElementView> views(els.size());
   std::vector<std::vector<beam::SectionKinematics>> kin(els.size());
+  ParallelErrors errors;
 #pragma omp parallel for schedule(static) if (np >= 32)
-  for (int k = 0; k < np; ++k) {
+  for (int k = 0; k < np; ++k) try {
     const int ge = im.participants[k];
     interaction::ElementView& v = views[ge];
     v.element = &els[ge].element;
@@ -172,7 +174,10 @@ double SectionBeamInteraction::assemble(const NodalState& state, bool want_tange
       v.R.push_back(state.q[n].toRotationMatrix());
     }
     for (const auto& p : im.rule[ge]) kin[ge].push_back(els[ge].element.section(v.x, v.R, p.xi));
+  } catch (...) {
+    errors.keep(k);
   }
+  errors.rethrow();
   // candidate partner elements per element (pair search on boxes around the centerline
   // points, enlarged by half the search distance)
   std::vector<std::vector<int>> candidates(els.size());
