@@ -3,6 +3,7 @@
 // errors are the expected outcome of random text and are caught; anything else (a crash,
 // another exception, a sanitizer report) is a finding. Build and run:
 // scripts/run-hardening.sh (docs/hardening.md).
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
@@ -30,6 +31,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // ASan/UBSan, 2e6 keeps one execution far below libFuzzer's -timeout of 20 s.
   const sectio::app::MemoryEstimate e = sectio::app::estimate_memory(def, 64e6);
   if (e.bytes > 64e6 || e.elements > 2000 || e.law_terms > 2e6) return 0;
+  // Section-beam interactions are not in law_terms: each of their sections runs a small
+  // Newton on the partner's surface (~5 ms under ASan/UBSan: examples/parallel_fibers_vdw/
+  // crossed_sbip.yaml, 1,920 sections, took 10-19 s, near the -timeout of 20 s). Bound the
+  // sections (an upper bound: every beam's elements) by the harness, like law_terms.
+  double sbip_sections = 0;
+  for (const auto& i : def.interactions)
+    if (i.section_beam.enabled)
+      sbip_sections += double(e.elements) * std::max(1, i.segments) * std::max(1, i.points);
+  if (sbip_sections > 400) return 0;
   try {
     const sectio::model::BeamModel m(def);
     Eigen::VectorXd f;
