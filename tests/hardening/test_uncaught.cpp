@@ -3,6 +3,7 @@
 // regular file of bounded size, an overflow-checked grid, finite entries) with the message
 // at the section or model file's `ssip.file` line.
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <sys/wait.h>
 #include <yaml-cpp/yaml.h>
 
@@ -24,8 +25,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// One folder per test and process: ctest runs the tests of this file in parallel, and they
+// write files of the same names (s.yaml, m.yaml).
 fs::path temp_dir() {
-  const fs::path d = fs::temp_directory_path() / "sectio_hardening_uncaught";
+  const fs::path d = fs::temp_directory_path() /
+                     ("sectio_hardening_uncaught_" + std::to_string(::getpid()) + "_" +
+                      ::testing::UnitTest::GetInstance()->current_test_info()->name());
   fs::create_directories(d);
   return d;
 }
