@@ -98,8 +98,19 @@ run_asan() {
   # The worked examples of tests/examples (whole nonlinear solves with quadrature laws, a
   # minute each in Release, ten times that at -O1 with sanitizers) run in the normal suite
   # only: they use the same code paths as the unit tests that run here.
+  # So do the whole solves below, each 45-300 s here (1,600 s of the 2,300 s serial time
+  # measured on the clean clone, CTestCostData): backend and thread comparisons of a network,
+  # long time integrations, the graded-rule sweeps, the Newton floor runs and the Python
+  # guide. Their code paths run here through the unit tests; they run unsanitized above.
+  local long='^examples\.|^py\.test_ssip_guide$'
+  long+='|^solve\.LinearSolvers\.CrosslinkedNetwork|^solve\.NewtonFloor\.'
+  long+='|^dynamics\.TimeIntegration\.(FreeSpinningBeam|AdaptiveSteps|CantileverFirstBending)'
+  long+='|^model\.NetworkGenerator\.SmallNetworkSolves|^model\.ThreadDeterminism\.StaticSolve'
+  long+='|^molecular\.GradedMolecularLaw\.(OverlappingSections|NonCircularShapes)'
+  long+='|^interaction\.SectionBeamModel\.CrossedFibresAgainstDerjaguin'
+  long+='|^model\.ShortRangeLimit\.SsipBeamConverges'
   (cd "$bdir" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
-     OMP_NUM_THREADS=2 ctest -j "$jobs" --output-on-failure --timeout 1200 -E '^examples\.')
+     OMP_NUM_THREADS=2 ctest -j "$jobs" --output-on-failure --timeout 1200 -E "$long")
 }
 
 run_valgrind() {
