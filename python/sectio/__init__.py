@@ -190,10 +190,12 @@ class Model:
     (:meth:`from_text`) or built in code (:meth:`from_dict`). Validation is the command
     line's: the same checks, the same messages."""
 
-    def __init__(self, definition, path=None, text=None):
+    def __init__(self, definition, path=None, text=None, source=None):
         self._definition = definition
         self.path = path
-        self.text = text  # the YAML text for from_dict / from_text (error lines refer to it)
+        # The bytes the model was read from: the fingerprint of its restart points.
+        self._source = source if source is not None else (text or "").encode()
+        self.text = text  # the model's text: the file's, or the YAML of from_dict / from_text
 
     @classmethod
     def from_dict(cls, d, name="<dict>"):
@@ -224,7 +226,7 @@ class Model:
     def beam_names(self):
         return list(self._definition.beam_names)
 
-    def run(self, out_dir=None, quiet=True):
+    def run(self, out_dir=None, quiet=True, restart=False):
         """Solves the model (load stepping with Newton-Raphson) and returns a :class:`Result`.
 
         out_dir: if given, result.json and the ParaView series (if the model's output.vtu)
@@ -232,11 +234,22 @@ class Model:
         quiet: if False, the Newton log and a progress line per step go to the process's
             standard output while the run goes on (the log is in Result.log either way).
 
+        restart: continue from the last restart point in out_dir (written by an interrupted
+            or failed run of the same model text, from Python or ``sectio run``), as
+            ``sectio run --restart`` does.
+
+        The output folder is claimed as ``sectio run`` claims it: locked while the run
+        goes on (a second run into it raises OSError at once, naming the first), and never
+        one that would replace the model file or a table file it reads (ModelError).
+        Every restart point carries the fingerprint of the model's text.
+
         A Newton failure is not an exception: Result.status is "failed". Raises OSError if
         the output cannot be written.
         """
+        if restart and out_dir is None:
+            raise ValueError("restart=True needs the out_dir of the run to continue")
         outcome = _sectio.run(self._definition, "" if out_dir is None else _os.fspath(out_dir),
-                              quiet)
+                              quiet, self._source, self.path or "", bool(restart))
         if outcome.status_code == 2:
             raise ModelError(outcome.error)
         if outcome.status_code == 4:
@@ -254,7 +267,13 @@ def load_model(path):
     for a model that cannot be built (as ``sectio run`` does before writing anything).
     """
     path = _os.fspath(path)
-    return Model(_sectio.read_model_file(path), path=path)
+    definition = _sectio.read_model_file(path)
+    # The file's text as read: Model.text, and the fingerprint of its restart points (the
+    # one `sectio run` computes from the same bytes).
+    with open(path, "rb") as f:
+        source = f.read()
+    return Model(definition, path=path, text=source.decode("utf-8", errors="replace"),
+                 source=source)
 
 
 _SECTION_ARRAYS = {"R21", "Psi21", "F2", "M2", "f1", "m1", "f2", "m2", "hessian", "tangent"}

@@ -319,8 +319,23 @@ PYBIND11_MODULE(_sectio, m) {
            "result.json's document as JSON text.");
 
   m.def("run",
-        [](const model::ModelDefinition& def, const std::string& out_dir, bool quiet) {
+        [](const model::ModelDefinition& def, const std::string& out_dir, bool quiet,
+           const std::string& model_text, const std::string& model_file, bool restart) {
           auto p = std::make_unique<PyOutcome>();
+          // As `sectio run`: the output folder claimed (locked, inputs never replaced) and
+          // the model's fingerprint in every restart block, so --restart can continue it.
+          app::RunControl control;
+          control.restart = restart;
+          control.model_hash = app::model_fingerprint(model_text);
+          app::OutputClaim claim;
+          if (!out_dir.empty()) {
+            claim = app::claim_output_folder(def, model_file, out_dir, "python sectio.Model.run");
+            if (claim.status != app::kConverged) {
+              p->o.status = claim.status;
+              p->o.error = claim.error;
+              return p;
+            }
+          }
           {
             // The solve runs without the GIL; its log goes to a buffer (and to the process's
             // stdout unless quiet), never through Python objects.
@@ -328,7 +343,8 @@ PYBIND11_MODULE(_sectio, m) {
             std::ostringstream captured;
             TeeBuffer tee(captured.rdbuf(), quiet ? nullptr : std::cout.rdbuf());
             std::ostream log(&tee);
-            p->o = app::run_model_definition(def, out_dir, log, quiet ? nullptr : &std::cout);
+            p->o = app::run_model_definition(def, out_dir, log, quiet ? nullptr : &std::cout,
+                                             control);
             log.flush();
             std::cout.flush();
             p->log = captured.str();
@@ -336,7 +352,9 @@ PYBIND11_MODULE(_sectio, m) {
           return p;
         },
         py::arg("definition"), py::arg("out_dir") = "", py::arg("quiet") = true,
-        "Runs app::run_model_definition; writes result.json and VTU into out_dir if given.");
+        py::arg("model_text") = "", py::arg("model_file") = "", py::arg("restart") = false,
+        "Runs app::run_model_definition; writes result.json and VTU into out_dir if given "
+        "(claimed as `sectio run` claims it), continues from its restart point if restart.");
 
   m.def("evaluate_section_file",
         [](const std::string& path, bool hessian, const std::string& table) {

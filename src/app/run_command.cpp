@@ -71,8 +71,9 @@ void merge_pvd(const std::string& path, const std::vector<std::string>& earlier)
   io::write_file_atomically(path, pvd.str());
 }
 
-// FNV-1a of the model file text (restart consistency check).
-std::string hash_text(const std::string& text) {
+}  // namespace
+
+std::string model_fingerprint(const std::string& text) {
   std::uint64_t h = 1469598103934665603ull;
   for (unsigned char c : text) {
     h ^= c;
@@ -83,7 +84,32 @@ std::string hash_text(const std::string& text) {
   return b;
 }
 
-}  // namespace
+OutputClaim claim_output_folder(const model::ModelDefinition& def, const std::string& model_file,
+                                const std::string& dir, const std::string& command) {
+  OutputClaim claim;
+  // An output never replaces an input (the model file or a table file it reads).
+  std::vector<std::string> inputs{model_file};
+  for (const model::InteractionDefinition& i : def.interactions)
+    if (i.ssip.kind == potential::SsipDefinition::Kind::Table) inputs.push_back(i.ssip.table_file);
+  if (const auto [in, o] = io::input_overwritten_by_run(dir, inputs); !in.empty()) {
+    claim.status = kBadInput;
+    claim.error = "input " + in + " is the output " + o + " of this run (--out " + dir +
+                  "): the results would replace it; choose another --out";
+    return claim;
+  }
+  // One run per output folder, refused before any solve.
+  try {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec)
+      throw std::runtime_error("cannot create output directory '" + dir + "': " + ec.message());
+    claim.lock = std::make_unique<io::OutputLock>(dir, command);
+  } catch (const std::exception& e) {
+    claim.status = kOutputFailed;
+    claim.error = e.what();
+  }
+  return claim;
+}
 
 RunOutcome run_model_definition(const model::ModelDefinition& def, const std::string& out_dir,
                                 std::ostream& log, std::ostream* progress_out,
@@ -314,7 +340,7 @@ int run_model(const RunOptions& options, std::ostream& out, std::ostream& err) {
       std::ifstream in(options.model_file, std::ios::binary);
       std::ostringstream text;
       text << in.rdbuf();
-      control.model_hash = hash_text(text.str());
+      control.model_hash = model_fingerprint(text.str());
     }
     if (const std::string m = memory_problem(def); !m.empty()) throw std::runtime_error(m);
     // Cross-references and stiffness are checked by building the model once here, so that
@@ -334,37 +360,23 @@ int run_model(const RunOptions& options, std::ostream& out, std::ostream& err) {
   if (dir.empty()) {
     dir = "results/" + std::filesystem::path(options.model_file).stem().string();
   }
-  // An output never replaces an input (the model file or a table file it reads).
-  {
-    std::vector<std::string> inputs{options.model_file};
-    for (const model::InteractionDefinition& i : def.interactions)
-      if (i.ssip.kind == potential::SsipDefinition::Kind::Table)
-        inputs.push_back(i.ssip.table_file);
-    if (const auto [in, o] = io::input_overwritten_by_run(dir, inputs); !in.empty()) {
-      err << "error: input " << in << " is the output " << o << " of this run (--out " << dir
-          << "): the results would replace it; choose another --out\n";
-      return kBadInput;
-    }
-  }
   NullBuffer null_buffer;
   std::ostream null_stream(&null_buffer);
-  // A distributed run: every rank solves the same steps; rank 0 alone logs and writes.
+  // One run per output folder, refused before any solve; held until the results are written.
+  // Rank 0 alone writes, so it alone claims the folder; a refusal ends every rank.
   const solve::mpi::World& world = solve::mpi::world();
+  OutputClaim claim;
+  if (world.rank == 0)
+    claim = claim_output_folder(def, options.model_file, dir, "sectio run " + options.model_file);
+  const bool bad_input = solve::mpi::any(claim.status == kBadInput);
+  if (const std::string refused = solve::mpi::first_message(claim.error); !refused.empty()) {
+    if (world.rank == 0) err << "error: " << refused << "\n";
+    return bad_input ? kBadInput : kOutputFailed;
+  }
+  // A distributed run: every rank solves the same steps; rank 0 alone logs and writes.
   if (world.rank != 0) {
     RunControl quiet_control = control;
     return run_model_definition(def, "", null_stream, nullptr, quiet_control).status;
-  }
-  // One run per output folder, refused before any solve; held until the results are written.
-  std::unique_ptr<io::OutputLock> lock;
-  try {
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec)
-      throw std::runtime_error("cannot create output directory '" + dir + "': " + ec.message());
-    lock = std::make_unique<io::OutputLock>(dir, "sectio run " + options.model_file);
-  } catch (const std::exception& e) {
-    err << "error: " << e.what() << "\n";
-    return kOutputFailed;
   }
   std::ostream& log = options.quiet ? null_stream : out;
   out << "sectio run: " << io::one_line(def.title.empty() ? options.model_file : def.title) << "\n";

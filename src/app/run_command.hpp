@@ -5,6 +5,7 @@
 #include <iosfwd>
 #include <string>
 
+#include "io/safe_file.hpp"
 #include "model/beam_model.hpp"
 #include "model/model_definition.hpp"
 #include "model/run_result.hpp"
@@ -45,6 +46,22 @@ struct RunOutcome {
   double load_factor = 0;
   std::string pvd_path;       // empty if no VTU was written
 };
+
+// FNV-1a fingerprint of a model file's text: the `model_hash` of restart blocks, checked by
+// --restart (and by Python's Model.run(restart=True)).
+std::string model_fingerprint(const std::string& text);
+
+// An output folder claimed for one run, as `sectio run` claims it (issue 20.2): refused with
+// kBadInput if one of the run's inputs (the model file, table files) is one of its outputs,
+// with kOutputFailed if the folder cannot be created or another run holds its lock. The lock
+// is held as long as the claim lives.
+struct OutputClaim {
+  int status = kConverged;
+  std::string error;
+  std::unique_ptr<io::OutputLock> lock;
+};
+OutputClaim claim_output_folder(const model::ModelDefinition& def, const std::string& model_file,
+                                const std::string& dir, const std::string& command);
 
 // Builds and solves a validated model definition. If out_dir is non-empty, writes
 // result.json and (if def.output.vtu) the ParaView series there. `log` receives the Newton
