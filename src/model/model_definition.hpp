@@ -231,7 +231,7 @@ struct SolverDefinition {
   double increment_tolerance = 1e-10; // on |dx| / max(1, |x|) ... see docs/model-file.md
   int max_cutbacks = 10;              // successive halvings of a failing step
   double min_step = 1e-6;             // smallest load-factor increment tried
-  std::string linear_solver = "sparse_lu";  // sparse_lu, dense_lu, umfpack, petsc
+  std::string linear_solver = "umfpack";  // umfpack, sparse_lu, dense_lu, petsc
   // solver.petsc: the settings of linear_solver petsc (solve::PetscSettings, same defaults).
   struct Petsc {
     std::string ksp, pc = "lu";  // ksp "": preonly for pc lu, else gmres

@@ -393,6 +393,24 @@ std::string follow_path(const model::BeamModel& model, const ArcLengthOptions& o
         model::BeamModel::update(trial, sys.expand(du, dlam));
       }
     }
+    // A converged step goes on along the path: an increment that points straight back
+    // against the last step's (cosine below -0.9 in the arc-length metric) means the
+    // corrector found the sphere's other intersection with the path, the point just left,
+    // and the path would be traced backwards from there (seen in the snap-in example past
+    // its limit point with UMFPACK's round-off: cosine -1.000, then a run to load factor -4).
+    // A shorter arc length finds the point ahead. Sharp but real turns of the path stay
+    // (the section-beam pull-off turns at snap-off C with cosine -0.56).
+    if (converged && control < 0 && !fixed) {
+      const double along = sys.dot(Du, prev_du) + psi2 * Dl * prev_dl;
+      const double cosine =
+          along / std::sqrt((sys.dot(Du, Du) + psi2 * Dl * Dl) *
+                            (sys.dot(prev_du, prev_du) + psi2 * prev_dl * prev_dl));
+      if (cosine < -0.9) {
+        converged = false;
+        reason = "the corrector went back along the path (the increment points straight back "
+                 "against the last step's: cosine " + format("%.3f", cosine) + ")";
+      }
+    }
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (converged) {

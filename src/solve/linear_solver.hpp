@@ -2,10 +2,13 @@
 // Linear-solver adapter: assembly writes the tangent through an inserter into a sparse
 // matrix, the solver sees only that matrix. Backends (the tangent is not symmetric away from
 // equilibrium, so all of them are general LU or Krylov solvers):
-//   "sparse_lu"  Eigen SparseLU with COLAMD ordering (the default);
-//   "dense_lu"   Eigen partial-pivoting LU, for small models and debugging;
 //   "umfpack"    SuiteSparse UMFPACK through Eigen's UmfPackLU (multifrontal LU; the
-//                symbolic analysis is kept while the sparsity pattern stays the same);
+//                symbolic analysis is kept while the sparsity pattern stays the same). The
+//                default: as fast as SparseLU on small models, faster on large ones, and it
+//                reports running out of memory (SparseLU's expansion after a failed
+//                allocation keeps a freed buffer and segfaults: docs/hardening.md);
+//   "sparse_lu"  Eigen SparseLU with COLAMD ordering;
+//   "dense_lu"   Eigen partial-pivoting LU, for small models and debugging;
 //   "petsc"      PETSc KSP + PC on PETSC_COMM_SELF (solve/petsc_solver.hpp), in builds with
 //                SECTIO_HAVE_PETSC; PETSc is initialized on first use only.
 // Every backend checks its answer: a singular matrix, a failed factorization or a Krylov
@@ -45,7 +48,7 @@ struct PetscSettings {
 };
 
 struct LinearSolverSettings {
-  std::string name = "sparse_lu";
+  std::string name = "umfpack";
   PetscSettings petsc;  // used by name == "petsc"
   LinearSolverSettings() = default;
   // Implicit on purpose: a backend named alone keeps the defaults of its settings, so
