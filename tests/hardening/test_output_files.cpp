@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "app/generate_command.hpp"
+#include "child_process.hpp"
 #include "app/run_command.hpp"
 #include "app/section_command.hpp"
 #include "io/safe_file.hpp"
@@ -91,26 +92,14 @@ std::vector<std::string> temporaries(const fs::path& dir) {
 int exec_with_file_limit(std::vector<std::string> args, rlim_t limit, std::string* err,
                          const fs::path& cwd) {
   const fs::path err_file = cwd / "child_stderr.txt";
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const rlimit rl{limit, limit};
-    ::setrlimit(RLIMIT_FSIZE, &rl);
-    if (::chdir(cwd.c_str()) != 0) _exit(126);
-    const int fd = ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) ::dup2(fd, 2);
-    const int null_fd = ::open("/dev/null", O_WRONLY);
-    if (null_fd >= 0) ::dup2(null_fd, 1);
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
+  test::ChildOptions o;
+  o.stderr_file = err_file.string();
+  o.cwd = cwd.string();
+  o.file_size = limit;
+  const int code = test::run_child(std::move(args), o);
   *err = read(err_file);
   fs::remove(err_file);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return code;
 }
 
 }  // namespace

@@ -21,6 +21,8 @@
 #include <thread>
 #include <vector>
 
+#include "child_process.hpp"
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 
@@ -86,30 +88,15 @@ class RestartPoints : public ::testing::Test {
 
   // Starts `sectio args...` with stdout and stderr into files; returns the pid.
   pid_t start(const std::vector<std::string>& args, const std::string& tag) {
-    const std::string so = (dir_ / (tag + ".out")).string(), se = (dir_ / (tag + ".err")).string();
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-      const int o = ::open(so.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int e = ::open(se.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      ::dup2(o, 1);
-      ::dup2(e, 2);
-      std::vector<char*> argv;
-      std::string exe = SECTIO_BINARY;
-      argv.push_back(exe.data());
-      std::vector<std::string> copy = args;
-      for (auto& a : copy) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
-    return pid;
+    std::vector<std::string> argv{SECTIO_BINARY};
+    argv.insert(argv.end(), args.begin(), args.end());
+    sectio::test::ChildOptions o;
+    o.stdout_file = (dir_ / (tag + ".out")).string();
+    o.stderr_file = (dir_ / (tag + ".err")).string();
+    return sectio::test::start_child(argv, o);
   }
   // Waits for the child; its exit status, or 128 + signal.
-  static int finish(pid_t pid) {
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  }
+  static int finish(pid_t pid) { return sectio::test::wait_child(pid); }
   int run(const std::vector<std::string>& args, const std::string& tag = "run") {
     return finish(start(args, tag));
   }

@@ -18,6 +18,7 @@
 #include <string>
 
 #include "app/command_guard.hpp"
+#include "child_process.hpp"
 #include "potential/tabulated_law.hpp"
 
 using namespace sectio;
@@ -254,4 +255,52 @@ TEST(TableFile, ModelFileNamesSsipFile) {
   expect_one_located_line(r, "error: m.yaml:17:", "interactions[0].ssip.file: table file ");
   EXPECT_NE(r.err.find("is a folder, not a table file"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(d / "m_out"));
+}
+
+// Out of memory inside the factorization (issue 20.3): a 240,006-dof beam under RLIMIT_AS
+// from 700 to 1000 MB ends with a message (exit 2: out of memory; exit 3: Newton gives up on
+// this ill-conditioned model; exit 4: out of memory while writing), never a signal. Eigen's
+// SparseLU, the default before session 8, segfaulted at 800 MB (docs/hardening.md); the
+// default is UMFPACK now. Not under AddressSanitizer: its shadow memory needs terabytes of
+// address space, so RLIMIT_AS cannot be tested there.
+#if defined(__SANITIZE_ADDRESS__)
+#define SECTIO_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SECTIO_UNDER_ASAN 1
+#endif
+#endif
+TEST(OutOfMemory, FactorizationUnderUlimitVEndsWithAMessageNotASignal) {
+#ifdef SECTIO_UNDER_ASAN
+  GTEST_SKIP() << "RLIMIT_AS cannot be set under AddressSanitizer";
+#else
+  const fs::path d = temp_dir();
+  write(d / "mid.yaml",
+        "beams:\n"
+        "  - name: cantilever\n"
+        "    geometry: {type: line, start: [0, 0, 0], end: [1, 0, 0], e2: [0, 1, 0]}\n"
+        "    elements: 40000\n"
+        "    order: 1\n"
+        "    stiffness: {EA: 1.0e7, GA2: 1.0e7, GA3: 1.0e7, GIT: 1.0, EI2: 1.0, EI3: 1.0}\n"
+        "supports:\n"
+        "  - {beam: cantilever, at: start, fix: all}\n"
+        "loads:\n"
+        "  - {type: nodal, beam: cantilever, at: end, force: [0, -10, 0]}\n"
+        "solver: {load_steps: 1, max_cutbacks: 2}\n");
+  ::setenv("OMP_NUM_THREADS", "2", 1);
+  for (const rlim_t mb : {700, 800, 900, 1000}) {
+    test::ChildOptions o;
+    o.stderr_file = (d / "stderr.txt").string();
+    o.address_space = mb << 20;
+    const int code = test::run_child(
+        {SECTIO_BINARY, "run", (d / "mid.yaml").string(), "--out", (d / "out").string(), "-q"}, o);
+    std::ifstream in(d / "stderr.txt");
+    std::ostringstream err;
+    err << in.rdbuf();
+    EXPECT_TRUE(code == 2 || code == 3 || code == 4) << mb << " MB: exit " << code << "\n"
+                                                     << err.str();
+    EXPECT_NE(err.str().find("error: "), std::string::npos) << mb << " MB: " << err.str();
+    fs::remove_all(d / "out");
+  }
+#endif
 }
