@@ -52,6 +52,9 @@ endif()
 file(GLOB_RECURSE SECTIO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(FILTER SECTIO_SOURCES EXCLUDE REGEX ".*/src/app/main\\.cpp$")
 add_library(sectio_core ${SECTIO_SOURCES})
+# The version only where it is read, so that a new version recompiles one file.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/io/version.cpp PROPERTIES
+                            COMPILE_DEFINITIONS "SECTIO_VERSION=\"${PROJECT_VERSION}\"")
 target_include_directories(sectio_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(sectio_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
                                          CLI11::CLI11 Threads::Threads

@@ -232,10 +232,28 @@ Checkpointer::Checkpointer(std::string out_dir, std::string model_hash,
     if (io::is_run_output_name(name)) remove_if_there(entry.path());
   }
   if (!history) {
-    // A fresh run: nothing of an earlier run into this folder may pass for this one's.
-    for (const char* name : {kCheckpointName, kPreviousCheckpointName, ".checkpoint.next.tmp",
-                             kCheckpointStepsName, "result.json", "history.csv"})
-      remove_if_there(dir / name);
+    // A fresh run: nothing of an earlier run into this folder may pass for this one's, so
+    // its files go: result.json, the checkpoints, history.csv, the ParaView series (a run of
+    // 10 steps after one of 20 left sectio_curve_00011..20.vtu beside the new .pvd) and the
+    // PNG files (and render_*.json ranges) `sectio plot` wrote into plots/. Files of other
+    // names stay.
+    remove_if_there(dir / ".checkpoint.next.tmp");
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      const std::string name = entry.path().filename().string();
+      if (name != io::kOutputLockName && io::is_run_output_name(name) &&
+          !entry.is_directory())
+        remove_if_there(entry.path());
+    }
+    std::error_code ec;
+    if (const fs::path plots = dir / "plots"; fs::is_directory(fs::symlink_status(plots, ec))) {
+      for (const auto& entry : fs::directory_iterator(plots))
+        if (entry.is_regular_file() &&
+            (entry.path().extension() == ".png" ||
+             (entry.path().extension() == ".json" &&
+              entry.path().filename().string().rfind("render_", 0) == 0)))
+          remove_if_there(entry.path());
+      fs::remove(plots, ec);  // only if it is empty now
+    }
   } else {
     std::string text;
     for (const model::StepRecord& r : *history) text += io::step_to_json(r).dump() + "\n";

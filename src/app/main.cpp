@@ -18,6 +18,7 @@
 #include "app/generate_command.hpp"
 #include "app/run_command.hpp"
 #include "app/section_command.hpp"
+#include "io/version.hpp"
 #include "solve/distributed.hpp"
 
 namespace {
@@ -73,18 +74,19 @@ int run_plot_command(const std::vector<std::string>& script_args) {
 int run_command_line(int argc, char** argv) {
   CLI::App app{"sectio: geometrically exact beams with section-section interaction potentials"};
   app.require_subcommand(1);
+  app.set_version_flag("--version,-V", std::string("sectio ") + sectio::io::version());
 
   sectio::app::RunOptions run;
   CLI::App* run_cmd = app.add_subcommand("run", "solve a model file (YAML), write results");
   run_cmd->add_option("model", run.model_file, "model file")->required();
   run_cmd->add_option("--out,-o", run.out_dir, "output directory (default results/<model>)");
-  run_cmd->add_flag("--quiet,-q", run.quiet, "no per-iteration log");
+  run_cmd->add_flag("--quiet,-q", run.quiet, "print nothing but errors (on standard error)");
   run_cmd->add_flag("--restart", run.restart,
                     "continue from the last converged step in OUT/result.json");
-  // Advanced (tests of --restart): simulate an interruption after converged step N.
-  run_cmd->add_option("--stop-after-steps", run.stop_after_steps)
-      ->check(CLI::NonNegativeNumber)
-      ->group("");
+  run_cmd->add_option("--stop-after-steps", run.stop_after_steps,
+                      "stop after converged step N as if interrupted (exit 5; --restart "
+                      "continues)")
+      ->check(CLI::NonNegativeNumber);
 
   std::string section_file, table_out;
   bool hessian = false;

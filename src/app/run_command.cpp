@@ -378,25 +378,27 @@ int run_model(const RunOptions& options, std::ostream& out, std::ostream& err) {
     RunControl quiet_control = control;
     return run_model_definition(def, "", null_stream, nullptr, quiet_control).status;
   }
-  std::ostream& log = options.quiet ? null_stream : out;
-  out << "sectio run: " << io::one_line(def.title.empty() ? options.model_file : def.title) << "\n";
+  // --quiet: nothing on standard output; errors still go to standard error.
+  std::ostream& shown = options.quiet ? null_stream : out;
+  std::ostream& log = shown;
+  shown << "sectio run: " << io::one_line(def.title.empty() ? options.model_file : def.title) << "\n";
   std::string size;  // for the message of an exception (app/command_guard.hpp)
   {
     const Activity building(options.model_file, "building the model");
     const model::BeamModel info(def);
     size = std::to_string(info.elements().size()) + " elements, " +
            std::to_string(info.num_dofs()) + " dofs";
-    out << "  " << info.beams().size() << " beam(s), " << info.elements().size()
+    shown << "  " << info.beams().size() << " beam(s), " << info.elements().size()
         << " elements, " << info.num_nodes() << " nodes, " << info.num_dofs() << " dofs\n";
     if (world.size > 1)
-      out << "  distributed: " << world.size << " MPI ranks, each assembles a block of beams; "
+      shown << "  distributed: " << world.size << " MPI ranks, each assembles a block of beams; "
           << "PETSc solves\n";
   }
-  // Progress: a bar on a terminal, plain lines otherwise; --quiet keeps only the progress.
+  // Progress: a bar on a terminal, plain lines otherwise.
   // SIGINT/SIGTERM end the run after its last converged step, written (exit 5).
   const solve::StopOnSignals stop_on_signals;
   const Activity solving(options.model_file, "solving the model (" + size + ")");
-  const RunOutcome o = run_model_definition(def, dir, log, &out, control);
+  const RunOutcome o = run_model_definition(def, dir, log, options.quiet ? nullptr : &out, control);
   if (o.status == kBadInput || o.status == kOutputFailed) {
     err << "error: " << o.error << "\n";
     return o.status;
@@ -405,25 +407,27 @@ int run_model(const RunOptions& options, std::ostream& out, std::ostream& err) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   int iterations = 0;
   for (const auto& s : o.result.steps) iterations += s.iterations;
-  out << "summary\n"
+  shown << "summary\n"
       << "  status        " << o.result.status << ": " << o.result.message << "\n"
       << "  load factor   " << fmt("%.6g", o.load_factor) << " in " << o.result.steps.size()
       << " steps, " << iterations << " Newton iterations\n";
   if (!o.result.steps.empty()) {
-    out << "  energy        " << fmt("%.10g", o.result.steps.back().energy) << "\n";
+    shown << "  energy        " << fmt("%.10g", o.result.steps.back().energy) << "\n";
   }
   for (const model::BeamSnapshot& b : o.result.final_state) {
     const Eigen::Vector3d tip = b.x.back();
-    out << "  beam " << b.name << ": end at " << vec(tip) << ", displacement "
+    shown << "  beam " << b.name << ": end at " << vec(tip) << ", displacement "
         << vec(tip - b.X.back()) << "\n";
   }
   for (const model::Reaction& r : o.result.reactions) {
-    out << "  reaction at " << r.beam << " node " << r.node << ": force " << vec(r.force)
+    shown << "  reaction at " << r.beam << " node " << r.node << ": force " << vec(r.force)
         << ", moment " << vec(r.moment) << "\n";
   }
-  out << "  results       " << dir << "/result.json";
-  if (!o.pvd_path.empty()) out << ", " << o.pvd_path;
-  out << "\n  wall time     " << fmt("%.3f", seconds) << " s\n";
+  shown << "  results       " << dir << "/result.json";
+  // Only files that exist: a run that failed before its first step wrote no series.
+  if (std::error_code ec; !o.pvd_path.empty() && std::filesystem::exists(o.pvd_path, ec))
+    shown << ", " << o.pvd_path;
+  shown << "\n  wall time     " << fmt("%.3f", seconds) << " s\n";
   if (o.status != kConverged) err << "error: " << o.error << "\n";
   return o.status;
 }

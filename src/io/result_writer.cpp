@@ -1,4 +1,5 @@
 #include "io/result_writer.hpp"
+#include "io/version.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -155,6 +156,7 @@ nlohmann::json result_to_json(const model::RunResult& r) {
   json j;
   j["format"] = "sectio-result";
   j["version"] = 1;
+  j["sectio_version"] = version();
   j["title"] = r.title;
   j["status"] = r.status;
   j["message"] = r.message;

@@ -248,7 +248,8 @@ DynamicSolution solve_dynamic(const model::BeamModel& model, dynamics::DynamicMo
     }
     // Do not leave a sliver: take the rest when it is less than half a step more.
     const double h_try = (end - t) < 1.5 * h ? end - t : h;
-    const double t_new = t + h_try, lambda_new = opt.load_factor(t_new);
+    // The last step ends on end_time exactly (t + (end - t) may miss it by an ulp).
+    const double t_new = h_try == end - t ? end : t + h_try, lambda_new = opt.load_factor(t_new);
     log << "step " << step_number + 1 << "  t " << format("%.6g", t_new) << "  (dt "
         << format("%.3g", h_try) << ")\n";
     const auto t0 = std::chrono::steady_clock::now();

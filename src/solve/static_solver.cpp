@@ -160,6 +160,16 @@ std::string phase_text(const PhasePlan& p) {
   return p.name.empty() ? "" : " (phase '" + p.name + "')";
 }
 
+// Load factors that are sums of steps land on the steps' grid, k / (n 2^20) as the double
+// nearest that fraction (n the phase's steps, 2^20 room for cut-backs): ten steps of 0.1 end
+// on 1, not on 0.9999999999999999, and the third is 0.3, not 0.30000000000000004. A sum off
+// the grid (after a min_step that is not a power-of-two fraction) stays as it is.
+double on_step_grid(double sum, int steps) {
+  const double m = double(steps) * 1048576.0;
+  const double k = std::round(sum * m);
+  return std::abs(sum * m - k) <= 1e-6 ? k / m : sum;
+}
+
 // Load stepping through one phase from `at` (converged at load factor at.load_factor of the
 // phase) to its end. Returns the status ("converged", "failed", "interrupted").
 std::string load_stepping(const model::BeamModel& model, const StaticSolverOptions& options,
@@ -177,7 +187,7 @@ std::string load_stepping(const model::BeamModel& model, const StaticSolverOptio
       at.step_size = step.size();
       return "interrupted";
     }
-    const double target = std::min(1.0, lambda + step.size());
+    const double target = std::min(1.0, on_step_grid(lambda + step.size(), phase.steps));
     log << "step " << at.step + 1 << "  load factor " << format("%.6g", target) << "  (step "
         << format("%.3g", target - lambda) << ")" << phase_text(phase) << "\n";
     const auto t0 = std::chrono::steady_clock::now();

@@ -53,11 +53,11 @@ struct RunResult {
   std::string out, err;
   double seconds = 0;
 };
-RunResult run(const std::string& file, const std::string& out_dir = "") {
+RunResult run(const std::string& file, const std::string& out_dir = "", bool quiet = true) {
   app::RunOptions o;
   o.model_file = file;
   o.out_dir = out_dir.empty() ? temp("out_unused").string() : out_dir;
-  o.quiet = true;
+  o.quiet = quiet;
   std::ostringstream out, err;
   const auto t0 = std::chrono::steady_clock::now();
   RunResult r;
@@ -255,7 +255,7 @@ TEST(BoundedTitle, TheRunHeaderIsOneLine) {
                                                  "solver: {load_steps: 1}\noutput: {vtu: false}\n");
   const fs::path out = temp("title_out");
   fs::remove_all(out);
-  const RunResult r = run(model.string(), out.string());
+  const RunResult r = run(model.string(), out.string(), false);  // -q would print no header
   ASSERT_EQ(r.code, app::kConverged) << r.err;
   const std::string first = r.out.substr(0, r.out.find('\n'));
   EXPECT_EQ(first, "sectio run: first line ...");
