@@ -81,6 +81,11 @@ int run_command_line(int argc, char** argv) {
   run_cmd->add_option("model", run.model_file, "model file")->required();
   run_cmd->add_option("--out,-o", run.out_dir, "output directory (default results/<model>)");
   run_cmd->add_flag("--quiet,-q", run.quiet, "print nothing but errors (on standard error)");
+  run_cmd->add_option("--set", run.overrides,
+                      "KEY=VALUE: replace (or add) a model key before the file is read, e.g. "
+                      "--set solver.load_steps=20 --set beams[0].elements=8 (VALUE is YAML); "
+                      "repeatable")
+      ->allow_extra_args(false);
   run_cmd->add_flag("--restart", run.restart,
                     "continue from the last converged step in OUT/result.json");
   run_cmd->add_option("--stop-after-steps", run.stop_after_steps,

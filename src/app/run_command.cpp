@@ -335,11 +335,14 @@ int run_model(const RunOptions& options, std::ostream& out, std::ostream& err) {
   control.restart = options.restart;
   control.stop_after_steps = options.stop_after_steps;
   try {
-    def = io::read_model_file(options.model_file);
+    def = io::read_model_file(options.model_file, options.overrides);
     {
+      // The model is the file and its overrides: --restart with other --set values is
+      // another model.
       std::ifstream in(options.model_file, std::ios::binary);
       std::ostringstream text;
       text << in.rdbuf();
+      for (const std::string& o : options.overrides) text << "\n--set " << o;
       control.model_hash = model_fingerprint(text.str());
     }
     if (const std::string m = memory_problem(def); !m.empty()) throw std::runtime_error(m);

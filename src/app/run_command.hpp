@@ -4,6 +4,7 @@
 // and tests drive exactly what the command line drives.
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 #include "io/safe_file.hpp"
 #include "model/beam_model.hpp"
@@ -18,6 +19,7 @@ struct RunOptions {
   bool quiet = false;   // no per-iteration log on the terminal
   bool restart = false;      // continue from out_dir/result.json's last converged step
   int stop_after_steps = 0;  // simulated interruption after converged step N (0 = off)
+  std::vector<std::string> overrides;  // --set KEY=VALUE (io::read_model_file)
 };
 
 // Exit status of a run: 0 converged, 2 bad input (nothing written), 3 Newton failed (the

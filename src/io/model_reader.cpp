@@ -1949,7 +1949,9 @@ void check_text(const std::string& text, const std::string& name) {
 
 }  // namespace
 
-model::ModelDefinition read_model_string(const std::string& text, const std::string& name) {
+namespace {
+
+YAML::Node load_root(const std::string& text, const std::string& name) {
   check_text(text, name);
   YAML::Node root;
   try {
@@ -1966,16 +1968,126 @@ model::ModelDefinition read_model_string(const std::string& text, const std::str
   for (char c : text)
     if (!std::isspace(static_cast<unsigned char>(c))) blank = false;
   if (blank) throw InputError({name, 1, 1}, "", "empty model file (expected a mapping with at least 'beams')");
-  return Reader(name).read(root);
+  return root;
 }
 
-model::ModelDefinition read_model_file(const std::string& path) {
+// One --set: KEY=VALUE split, KEY into names and [index] steps.
+struct Override {
+  std::string spec, key;
+  std::vector<std::pair<std::string, long>> steps;  // (name, -1) or ("", index)
+  YAML::Node value;
+};
+
+Override parse_override(const std::string& spec) {
+  Override o;
+  o.spec = spec;
+  const model::SourceLocation at{"--set " + spec, 0, 0};
+  const std::size_t eq = spec.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(at, "", "expected KEY=VALUE, e.g. --set solver.load_steps=20");
+  o.key = spec.substr(0, eq);
+  std::size_t i = 0;
+  const std::string& k = o.key;
+  while (i < k.size()) {
+    if (k[i] == '[') {
+      const std::size_t close = k.find(']', i);
+      const std::string digits = close == std::string::npos ? "" : k.substr(i + 1, close - i - 1);
+      if (digits.empty() || digits.size() > 9 ||
+          digits.find_first_not_of("0123456789") != std::string::npos)
+        throw InputError(at, "", "a list index in KEY is [N] with N a whole number >= 0");
+      o.steps.emplace_back("", std::stol(digits));
+      i = close + 1;
+      if (i < k.size() && k[i] == '.') ++i;
+      continue;
+    }
+    const std::size_t end = k.find_first_of(".[", i);
+    const std::string name = k.substr(i, end == std::string::npos ? std::string::npos : end - i);
+    if (name.empty() || name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                               "0123456789_") != std::string::npos)
+      throw InputError(at, "", "KEY is a path of names and [N] indices, e.g. beams[0].elements");
+    o.steps.emplace_back(name, -1);
+    i = end == std::string::npos ? k.size() : (k[end] == '.' ? end + 1 : end);
+  }
+  try {
+    o.value = YAML::Load(spec.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    throw InputError(at, o.key, "VALUE is not YAML: " + e.msg);
+  }
+  return o;
+}
+
+// Sets o.value at o.steps below root. Nodes are collected, never reassigned: assigning one
+// yaml-cpp node to another overwrites the node it refers to.
+void apply_override(YAML::Node& root, const Override& o, const std::string& file) {
+  const model::SourceLocation at{"--set " + o.spec, 0, 0};
+  std::vector<YAML::Node> chain{root};
+  std::string path;
+  for (std::size_t s = 0; s < o.steps.size(); ++s) {
+    const auto& [name, index] = o.steps[s];
+    const bool last = s + 1 == o.steps.size();
+    YAML::Node here = chain.back();
+    if (index < 0) {
+      if (here.IsNull()) here = YAML::Node(YAML::NodeType::Map);
+      if (!here.IsMap())
+        throw InputError(at, path, std::string("is not a mapping in ") + file + ", so it has no key '" +
+                                       name + "'");
+      if (last) {
+        here[name] = o.value;
+        return;
+      }
+      path += (path.empty() ? "" : ".") + name;
+      chain.push_back(here[name]);
+    } else {
+      if (!here.IsSequence() || index >= long(here.size()))
+        throw InputError(at, path, "has no entry [" + std::to_string(index) + "] in " + file + " (" +
+                                       (here.IsSequence() ? std::to_string(here.size()) + " entries"
+                                                          : std::string("not a list")) +
+                                       ")");
+      if (last) {
+        here[std::size_t(index)] = o.value;
+        return;
+      }
+      path += "[" + std::to_string(index) + "]";
+      chain.push_back(here[std::size_t(index)]);
+    }
+  }
+}
+
+bool below(const std::string& key_path, const std::string& key) {
+  return key_path.rfind(key, 0) == 0 &&
+         (key_path.size() == key.size() || key_path[key.size()] == '.' || key_path[key.size()] == '[');
+}
+
+}  // namespace
+
+model::ModelDefinition read_model_string(const std::string& text, const std::string& name) {
+  return Reader(name).read(load_root(text, name));
+}
+
+model::ModelDefinition read_model_file(const std::string& path) { return read_model_file(path, {}); }
+
+model::ModelDefinition read_model_file(const std::string& path,
+                                       const std::vector<std::string>& overrides) {
   // A regular file of at most kMaxModelFileBytes, checked before anything is read
   // (`sectio run /dev/zero` would otherwise read until memory runs out).
   std::string text, error;
   if (!read_bounded_file(path, kMaxModelFileBytes, "model file", text, error))
     throw InputError({path, 0, 0}, "", error);
-  return read_model_string(text, path);
+  if (overrides.empty()) return read_model_string(text, path);
+  std::vector<Override> parsed;
+  for (const std::string& spec : overrides) parsed.push_back(parse_override(spec));
+  YAML::Node root = load_root(text, path);
+  if (!root.IsMap()) throw InputError({path, 1, 1}, "", "a model file is a mapping of keys");
+  for (const Override& o : parsed) apply_override(root, o, path);
+  try {
+    return Reader(path).read(root);
+  } catch (const InputError& e) {
+    // An overridden value has no line in the file: the message names the override.
+    for (auto o = parsed.rbegin(); o != parsed.rend(); ++o)
+      if (below(e.key_path(), o->key))
+        throw InputError({"--set " + o->spec, 0, 0}, e.key_path(), e.message());
+    throw;
+  }
 }
 
 }  // namespace sectio::io

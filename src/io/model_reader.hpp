@@ -6,6 +6,7 @@
 // The file format is documented in docs/model-file.md.
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "model/model_definition.hpp"
 
@@ -32,5 +33,13 @@ model::ModelDefinition read_model_file(const std::string& path);
 
 // Same for text held in memory; `name` stands for the file name in error messages.
 model::ModelDefinition read_model_string(const std::string& text, const std::string& name);
+
+// `sectio run --set KEY=VALUE`: the file with model keys replaced (or added) before it is
+// read. KEY is a key path as the messages name it (solver.load_steps, beams[0].elements,
+// interactions[1].potential.epsilon); VALUE is YAML (20, 1.0e-3, [0, 1, 0], {fix: all}).
+// Maps on the way are created, list entries must exist. A bad override, or bad input at an
+// overridden key, is reported at "--set KEY=VALUE" instead of a file line.
+model::ModelDefinition read_model_file(const std::string& path,
+                                       const std::vector<std::string>& overrides);
 
 }  // namespace sectio::io

@@ -1,5 +1,5 @@
 """Command-line conventions of `sectio` (issue 19, point 1): --version, every option in
---help, -q prints nothing but errors, a fresh run into a folder of an earlier one leaves none
+--help, -q prints nothing but errors, --set KEY=VALUE overrides any model key, a fresh run into a folder of an earlier one leaves none
 of the earlier run's series or plots, the summary names only files that exist, load factors
 that are sums of steps land on the steps' fractions and on 1.
 
@@ -108,6 +108,33 @@ with tempfile.TemporaryDirectory() as tmp:
     expect(p.returncode == 3, f"failing run: exit {p.returncode}: {p.stderr}")
     for path in re.findall(r"(\S+\.(?:pvd|json))", p.stdout.split("summary")[-1]):
         expect(os.path.exists(path.rstrip(",")), f"the summary names {path}, which does not exist")
+
+    # --set KEY=VALUE overrides any model key; bad ones are located at the override.
+    sweep = os.path.join(tmp, "sweep")
+    p = run(["run", model(10), "--out", sweep, "-q", "--set", "solver.load_steps=4",
+             "--set", "beams[0].elements=3", "--set", "loads[0].force=[0, 0.25, 0]"])
+    expect(p.returncode == 0, f"--set: exit {p.returncode}: {p.stderr}")
+    with open(os.path.join(sweep, "result.json")) as f:
+        r = json.load(f)
+    expect([s["load_factor"] for s in r["steps"]] == [0.25, 0.5, 0.75, 1.0],
+           f"--set solver.load_steps=4: load factors {[s['load_factor'] for s in r['steps']]}")
+    expect(len(r["final_state"][0]["nodes"]) == 4,
+           f"--set beams[0].elements=3: {len(r['final_state'][0]['nodes'])} nodes")
+    p = run(["run", model(10), "--out", sweep, "-q", "--restart", "--set", "solver.load_steps=4",
+             "--set", "beams[0].elements=3", "--set", "loads[0].force=[0, 0.25, 0]"])
+    expect(p.returncode == 0, f"--restart with the same --set: exit {p.returncode}: {p.stderr}")
+    p = run(["run", model(10), "--out", sweep, "-q", "--restart", "--set", "solver.load_steps=5"])
+    expect(p.returncode == 2 and "--set" in p.stderr,
+           f"--restart with other --set values: exit {p.returncode}: {p.stderr}")
+    for spec, needle in [("solver.load_steps=abc", "--set solver.load_steps=abc: solver.load_steps: expected an integer"),
+                         ("solver.load_step=3", "--set solver.load_step=3: solver.load_step: unknown key"),
+                         ("beams[4].elements=3", "has no entry [4]"),
+                         ("solver", "expected KEY=VALUE"),
+                         ("solver.load_steps=[1", "VALUE is not YAML")]:
+        p = run(["run", model(10), "--out", os.path.join(tmp, "bad_set"), "-q", "--set", spec])
+        expect(p.returncode == 2 and needle in p.stderr and p.stderr.count("\n") == 1,
+               f"--set {spec}: exit {p.returncode}, {p.stderr!r}, expected {needle!r}")
+    expect(not os.path.exists(os.path.join(tmp, "bad_set")), "a bad --set created the output folder")
 
 if failures:
     print("\n".join(failures))
