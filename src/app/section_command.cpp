@@ -44,12 +44,27 @@ nlohmann::json mat_json(const Eigen::Matrix<double, N, N>& m) {
 }
 }  // namespace
 
+namespace {
+// "FILE:LINE:COLUMN: key: message", LINE, COLUMN and key left out where unknown
+std::string section_error_text(const std::string& file, int line, int column,
+                               const std::string& key, const std::string& message) {
+  std::ostringstream s;
+  s << file;
+  if (line >= 0) s << ':' << line;
+  if (line >= 0 && column > 0) s << ':' << column;
+  s << ": ";
+  if (!key.empty()) s << key << ": ";
+  s << message;
+  return s.str();
+}
+}  // namespace
+
 SectionInputError::SectionInputError(std::string file, int line, std::string key,
-                                     std::string message)
-    : std::runtime_error(file + (line >= 0 ? ":" + std::to_string(line) : std::string()) + ": " +
-                         (key.empty() ? std::string() : key + ": ") + message),
+                                     std::string message, int column)
+    : std::runtime_error(section_error_text(file, line, column, key, message)),
       file_(std::move(file)),
       line_(line),
+      column_(column),
       key_(std::move(key)),
       message_(std::move(message)) {}
 
@@ -86,7 +101,8 @@ nlohmann::json evaluate_section_text(const std::string& text, const std::string&
             "resolution", "ssip"});
     const section::CrossSection s1 = io::read_cross_section(io::child(r, "section1"));
     const section::CrossSection s2 = io::read_cross_section(io::child(r, "section2"));
-    const potential::MoleculePotential phi = io::read_molecule_potential(io::child(r, "law"));
+    const potential::MoleculePotential phi = io::read_molecule_potential(
+        io::child(r, "law"), std::filesystem::path(file).parent_path().string());
     const double res = r.number("resolution", 6);
     if (res < 1 || res > 64 || res != std::floor(res))
       r.fail("resolution", "must be an integer in [1, 64]");
@@ -227,7 +243,7 @@ nlohmann::json evaluate_section_text(const std::string& text, const std::string&
     }
     return j;
   } catch (const SsipInputError& e) {
-    throw SectionInputError(file, e.line(), e.key(), e.what());
+    throw SectionInputError(file, e.line(), e.key(), e.what(), e.column());
   } catch (const std::invalid_argument& e) {
     throw SectionInputError(file, -1, "", e.what());
   } catch (const YAML::Exception& e) {

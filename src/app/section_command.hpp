@@ -13,18 +13,21 @@
 namespace sectio::app {
 
 // An error in a section file: what() is "FILE:LINE: key: message" (LINE and key left out
-// where unknown), the form `sectio section` prints.
+// where unknown; "FILE:LINE:COLUMN:" where the column is known, e.g. a formula's bad
+// character), the form `sectio section` prints.
 class SectionInputError : public std::runtime_error {
  public:
-  SectionInputError(std::string file, int line, std::string key, std::string message);
+  SectionInputError(std::string file, int line, std::string key, std::string message,
+                    int column = 0);
   const std::string& file() const { return file_; }
   int line() const { return line_; }  // 1-based; -1 = not known (file-level error)
+  int column() const { return column_; }  // 1-based; 0 = not known
   const std::string& key() const { return key_; }
   const std::string& message() const { return message_; }
 
  private:
   std::string file_;
-  int line_;
+  int line_, column_;
   std::string key_, message_;
 };
 

@@ -455,6 +455,8 @@ class Reader {
         key = path;
       else if (key != path && key.rfind(path + ".", 0) != 0 && key.rfind(path + "[", 0) != 0)
         key = child(path, key);
+      if (e.column() > 0)  // a character inside a value (a formula law's bad character)
+        throw InputError({file_, e.line(), e.column()}, key, e.what());
       throw InputError(locate(n, e.line(), key), key, e.what());
     } catch (const std::invalid_argument& e) {  // a constructor's own check, at the value
       throw InputError(loc(n), path, e.what());
@@ -1067,7 +1069,8 @@ model::InteractionDefinition Reader::interaction(
                                   "the molecule potential of ssip " + law +
                                       ", e.g. {type: lennard_jones, epsilon: 1, sigma: 0.1}");
     const std::string pp = child(path, "potential");
-    d.ssip.potential = shared(pn, pp, [&] { return read_molecule_potential(pn, pp); });
+    d.ssip.potential =
+        shared(pn, pp, [&] { return read_molecule_potential(pn, pp, base_folder()); });
   }
   if (d.ssip.kind == K::Quadrature && !d.section_beam.enabled) {
     d.ssip.resolution = 4;

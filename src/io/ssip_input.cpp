@@ -1,10 +1,18 @@
 #include "io/ssip_input.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <map>
+#include <memory>
+#include <sstream>
 #include <vector>
 
 #include "io/input_limits.hpp"
+#include "potential/formula_potential.hpp"
+#include "potential/sampled_potential.hpp"
 
 namespace sectio::io {
 
@@ -164,7 +172,177 @@ section::CrossSection read_cross_section(const YAML::Node& node, const std::stri
 
 namespace {
 
-potential::PotentialTerm read_term(const NodeReader& r) {
+// ---- laws of one's own (issue 19.5; docs/ssip-guide.md "Laws of one's own") ---------------
+
+// 1-based column of character `position` of the formula scalar `n` in its file: the scalar's
+// own column plus the opening quote (yaml-cpp tags quoted scalars "!") plus the offset. A
+// formula over several lines (a block scalar) is located at its start.
+int formula_column(const YAML::Node& n, const std::string& text, int position) {
+  const int start = n.Mark().column >= 0 ? n.Mark().column + 1 : 0;
+  if (start == 0) return 0;
+  if (text.find('\n') != std::string::npos || position < 0) return start;
+  return start + (n.Tag() == "!" ? 1 : 0) + position;
+}
+
+[[noreturn]] void formula_failure(const NodeReader& r, const std::string& text, int position,
+                                  const std::string& message) {
+  const YAML::Node n = r.raw("formula");
+  throw SsipInputError(line_of(n) ? line_of(n) : r.line(), r.key("formula"),
+                       message + "\n" + potential::formula_caret(text, position),
+                       formula_column(n, text, position));
+}
+
+potential::PotentialTerm read_formula(const NodeReader& r) {
+  r.only({"type", "formula", "parameters", "x_reg"});
+  const YAML::Node fn = r.raw("formula");
+  if (!r.has("formula") || !fn.IsScalar())
+    r.fail("formula", "missing or not a string: Phi(x) as a formula, e.g. \"-A/x^6 + B/x^12\"");
+  const std::string text = fn.Scalar();
+  std::map<std::string, double> parameters;
+  if (r.has("parameters")) {
+    const NodeReader pr = child(r, "parameters");
+    std::set<std::string> names;
+    const YAML::Node pn = r.raw("parameters");
+    for (auto it = pn.begin(); it != pn.end(); ++it)
+      if (it->first.IsScalar()) names.insert(it->first.Scalar());
+    pr.only(names);  // keys that are not names, duplicated keys
+    const std::vector<std::string> reserved = potential::FormulaPotential::reserved_names();
+    for (const std::string& name : names) {
+      bool identifier = !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) ||
+                                          name[0] == '_');
+      for (char c : name) identifier = identifier && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+      if (!identifier)
+        pr.fail(name, "a parameter name is a letter or '_' followed by letters, digits or '_'");
+      if (std::find(reserved.begin(), reserved.end(), name) != reserved.end())
+        pr.fail(name, "'" + name + "' is the variable, a constant or a function of the formula; "
+                      "name the parameter otherwise");
+      parameters[name] = pr.number(name);
+    }
+  }
+  potential::PotentialTerm t;
+  t.kind = potential::PotentialTerm::Kind::Formula;
+  try {
+    t.custom = std::make_shared<potential::FormulaPotential>(text, parameters);
+  } catch (const potential::FormulaError& e) {
+    if (!e.parameter().empty()) child(r, "parameters").fail(e.parameter(), e.what());
+    formula_failure(r, text, e.position(), e.what());
+  }
+  return t;
+}
+
+// A formula is evaluated where the regularization leaves it (x >= x_reg; all x > 0 without
+// one) at points 2^(k/2) apart: a division by zero or a value that is not finite there is
+// refused with the operation under a caret.
+void check_formula(const NodeReader& r, const potential::PotentialTerm& t, double x_reg) {
+  const auto& f = static_cast<const potential::FormulaPotential&>(*t.custom);
+  const int k0 = x_reg > 0 ? 0 : -40, k1 = x_reg > 0 ? 60 : 40;
+  for (int k = k0; k <= k1; ++k) {
+    const double x = (x_reg > 0 ? x_reg : 1.0) * std::pow(2.0, 0.5 * k);
+    const potential::FormulaPotential::Check c = f.check(x);
+    if (c.position >= 0)
+      formula_failure(r, f.text(), c.position,
+                      c.what + (x_reg > 0 ? std::string(" (x >= x_reg are evaluated)")
+                                          : std::string(" (no x_reg: every x > 0 is evaluated; "
+                                                        "x_reg regularizes below it)")));
+  }
+}
+
+// (x, Phi) pairs of a CSV file: two numbers a line separated by a comma, semicolon, tab or
+// spaces; '#' starts a comment; a first line that is not numbers is a header. `lines` gets
+// the line of each sample.
+void read_samples_file(const NodeReader& r, const std::string& path, std::vector<double>& x,
+                       std::vector<double>& phi, std::vector<int>& lines) {
+  std::string text, error;
+  if (!read_bounded_file(path, kMaxSectionFileBytes, "samples file", text, error)) {
+    std::error_code ec;
+    r.fail("file", path + ": " + (std::filesystem::exists(path, ec) ? error : "cannot open file"));
+  }
+  std::istringstream in(text);
+  std::string line;
+  int number = 0;
+  bool header_allowed = true;
+  while (std::getline(in, line)) {
+    ++number;
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    for (char& c : line)
+      if (c == ',' || c == ';' || c == '\t' || c == '\r') c = ' ';
+    std::istringstream fields(line);
+    std::string a, b, extra;
+    if (!(fields >> a)) continue;  // empty or comment
+    fields >> b;
+    const bool more = static_cast<bool>(fields >> extra);
+    char* end_a = nullptr;
+    char* end_b = nullptr;
+    const double va = std::strtod(a.c_str(), &end_a);
+    const double vb = b.empty() ? 0.0 : std::strtod(b.c_str(), &end_b);
+    const bool numbers = !b.empty() && !more && *end_a == 0 && *end_b == 0 &&
+                         std::isfinite(va) && std::isfinite(vb);
+    if (!numbers) {
+      if (header_allowed && std::strtod(a.c_str(), &end_a) == 0 && end_a == a.c_str()) {
+        header_allowed = false;
+        continue;
+      }
+      r.fail("file", path + ":" + std::to_string(number) +
+                         ": expected two finite numbers x, Phi, got '" + one_line(line, 60) + "'");
+    }
+    header_allowed = false;
+    if (x.size() >= potential::SampledPotential::kMaxSamples)
+      r.fail("file", path + ": more than " + with_commas(double(potential::SampledPotential::kMaxSamples)) +
+                         " samples");
+    x.push_back(va);
+    phi.push_back(vb);
+    lines.push_back(number);
+  }
+}
+
+potential::PotentialTerm read_spline(const NodeReader& r, const std::string& base_folder) {
+  r.only({"type", "samples", "file", "x_reg"});
+  std::vector<double> x, phi;
+  std::vector<int> lines;
+  std::string path;
+  if (r.has("samples") == r.has("file"))
+    r.fail(r.has("file") ? "file" : "samples",
+           "give the (x, Phi) samples either inline (samples: [[x, Phi], ...]) or as a CSV "
+           "file (file: PATH), one of the two");
+  if (r.has("samples")) {
+    const YAML::Node s = r.raw("samples");
+    if (!s.IsSequence()) r.fail("samples", "expected a list of [x, Phi] pairs");
+    if (s.size() > potential::SampledPotential::kMaxSamples)
+      r.fail("samples", "expected at most " +
+                            with_commas(double(potential::SampledPotential::kMaxSamples)) +
+                            " samples, got " + with_commas(double(s.size())));
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const Eigen::Vector2d p = r.vec2(s[i], "samples[" + std::to_string(i) + "]");
+      x.push_back(p(0));
+      phi.push_back(p(1));
+    }
+  } else {
+    std::filesystem::path fp(r.text("file"));
+    if (fp.is_relative()) fp = std::filesystem::path(base_folder) / fp;
+    path = fp.string();
+    read_samples_file(r, path, x, phi, lines);
+  }
+  potential::PotentialTerm t;
+  t.kind = potential::PotentialTerm::Kind::Table;
+  try {
+    t.custom = std::make_shared<potential::SampledPotential>(x, phi);
+  } catch (const potential::SampleError& e) {
+    const int i = e.sample();
+    if (path.empty()) {
+      if (i >= 0) {
+        const YAML::Node si = r.raw("samples")[i];
+        throw SsipInputError(line_of(si) ? line_of(si) : r.line(),
+                             r.key("samples[" + std::to_string(i) + "]"), e.what());
+      }
+      r.fail("samples", e.what());
+    }
+    r.fail("file", path + (i >= 0 ? ":" + std::to_string(lines[i]) : std::string()) + ": " +
+                       e.what());
+  }
+  return t;
+}
+
+potential::PotentialTerm read_term(const NodeReader& r, const std::string& base_folder) {
   using K = potential::PotentialTerm::Kind;
   potential::PotentialTerm t;
   const std::string type = r.text("type");
@@ -202,9 +380,14 @@ potential::PotentialTerm read_term(const NodeReader& r) {
     t.k = r.number("k");
     t.lambda = r.number("length");
     if (!(t.lambda > 0)) r.fail("length", "must be positive");
+  } else if (type == "formula") {
+    return read_formula(r);
+  } else if (type == "spline") {
+    return read_spline(r, base_folder);
   } else {
     r.fail("type", "unknown law type '" + type +
-                       "' (power, coulomb, steric, lennard_jones, debye, soft_exponential, sum)");
+                       "' (power, coulomb, steric, lennard_jones, debye, soft_exponential, "
+                       "formula, spline, sum)");
   }
   return t;
 }
@@ -225,8 +408,10 @@ potential::Mat3 read_tensor(const NodeReader& r, const std::string& k) {
 
 }  // namespace
 
-potential::MoleculePotential read_molecule_potential(const NodeReader& r) {
+potential::MoleculePotential read_molecule_potential(const NodeReader& r,
+                                                     const std::string& base_folder) {
   std::vector<potential::PotentialTerm> terms;
+  std::vector<NodeReader> readers;  // of each term, for the checks after x_reg is known
   if (r.text("type") == "sum") {
     r.only({"type", "terms", "x_reg"});
     const YAML::Node ts = r.raw("terms");
@@ -240,21 +425,38 @@ potential::MoleculePotential read_molecule_potential(const NodeReader& r) {
       if (!ts[i].IsMap()) r.fail("terms", "each term must be a mapping");
       if (tr.text("type") == "sum") tr.fail("type", "nested sums are not allowed");
       if (tr.has("x_reg")) tr.fail("x_reg", "give x_reg on the sum, not on a term");
-      terms.push_back(read_term(tr));
+      terms.push_back(read_term(tr, base_folder));
+      readers.push_back(tr);
     }
   } else {
-    terms.push_back(read_term(r));
+    terms.push_back(read_term(r, base_folder));
+    readers.push_back(r);
   }
   const double x_reg = r.number("x_reg", 0.0);
   if (!(x_reg >= 0)) r.fail("x_reg", "must be >= 0");
+  for (std::size_t i = 0; i < terms.size(); ++i) {
+    if (terms[i].kind == potential::PotentialTerm::Kind::Formula)
+      check_formula(readers[i], terms[i], x_reg);
+    if (terms[i].kind == potential::PotentialTerm::Kind::Table &&
+        !(x_reg >= terms[i].custom->domain_start())) {
+      std::ostringstream m;
+      m << "a spline law is defined from its first sample x = " << terms[i].custom->domain_start()
+        << " on: give x_reg >= " << terms[i].custom->domain_start()
+        << (r.text("type") == "sum" ? " on the sum" : "")
+        << " (below x_reg the regularization continues Phi; got x_reg = " << x_reg << ")";
+      if (r.has("x_reg")) r.fail("x_reg", m.str());
+      readers[i].fail(readers[i].has("file") ? "file" : "samples", m.str());
+    }
+  }
   return potential::MoleculePotential(terms, x_reg);
 }
 
 potential::MoleculePotential read_molecule_potential(const YAML::Node& node,
-                                                     const std::string& key_path) {
+                                                     const std::string& key_path,
+                                                     const std::string& base_folder) {
   if (!node || !node.IsMap())
     throw SsipInputError(line_of(node), key_path, "missing or not a mapping");
-  return read_molecule_potential(NodeReader(node, key_path, line_of(node)));
+  return read_molecule_potential(NodeReader(node, key_path, line_of(node)), base_folder);
 }
 
 // The `ssip` value (docs/section-file.md, "SSIP law"):

@@ -14,16 +14,19 @@
 
 namespace sectio::io {
 
-// An error at a YAML node: line (1-based, 0 = unknown), dotted key path and message.
+// An error at a YAML node: line (1-based, 0 = unknown), dotted key path and message; column
+// (1-based) where the reader knows it better than the node's (a character in a formula),
+// else 0.
 class SsipInputError : public std::runtime_error {
  public:
-  SsipInputError(int line, std::string key, const std::string& message)
-      : std::runtime_error(message), line_(line), key_(std::move(key)) {}
+  SsipInputError(int line, std::string key, const std::string& message, int column = 0)
+      : std::runtime_error(message), line_(line), column_(column), key_(std::move(key)) {}
   int line() const { return line_; }
+  int column() const { return column_; }
   const std::string& key() const { return key_; }
 
  private:
-  int line_;
+  int line_, column_;
   std::string key_;
 };
 
@@ -64,7 +67,10 @@ NodeReader child(const NodeReader& parent, const std::string& k);
 
 // The readers below on an already located mapping (same checks and messages).
 section::CrossSection read_cross_section(const NodeReader& reader);
-potential::MoleculePotential read_molecule_potential(const NodeReader& reader);
+// `base_folder`: where a table law's relative `file` is taken from (the model or section
+// file's folder).
+potential::MoleculePotential read_molecule_potential(const NodeReader& reader,
+                                                     const std::string& base_folder = "");
 
 // `key_path` is the dotted path of `node` for messages (e.g. "interactions[0].potential").
 // Each function refuses unknown and duplicated keys.
@@ -72,9 +78,11 @@ potential::MoleculePotential read_molecule_potential(const NodeReader& reader);
 // A section mapping {shape: circle, radius: ..., density: ...} (section-file "Sections").
 section::CrossSection read_cross_section(const YAML::Node& node, const std::string& key_path);
 
-// A molecule potential mapping {type: power, k, m, x_reg} (section-file "Laws").
+// A molecule potential mapping {type: power, k, m, x_reg} (section-file "Laws"), also
+// {type: formula, formula: "...", parameters: {..}} and {type: table, samples | file}.
 potential::MoleculePotential read_molecule_potential(const YAML::Node& node,
-                                                     const std::string& key_path);
+                                                     const std::string& key_path,
+                                                     const std::string& base_folder = "");
 
 // The `ssip` value: a name or a mapping {type: ..., ...} (section-file "SSIP law"), with
 // `potential` and `resolution` filled in by the caller. Relative table paths are taken

@@ -103,6 +103,11 @@ std::vector<DiskSmallGapLaw::Term> DiskSmallGapLaw::power_terms(const MoleculePo
         throw std::invalid_argument(
             "the small-gap disk law needs power terms k x^-m (m > 3.5) and Lennard-Jones terms "
             "only; debye and soft_exponential have no small-gap closed form (use quadrature)");
+      case PotentialTerm::Kind::Formula:
+      case PotentialTerm::Kind::Table:
+        throw std::invalid_argument(
+            "the small-gap disk law needs power terms k x^-m (m > 3.5) and Lennard-Jones terms "
+            "only; a formula or table law has no closed form (use quadrature)");
     }
   }
   if (out.empty()) throw std::invalid_argument("the small-gap disk law needs a molecule law");

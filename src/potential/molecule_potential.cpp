@@ -1,5 +1,8 @@
 #include "potential/molecule_potential.hpp"
 
+#include "potential/custom_potential.hpp"
+
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -16,6 +19,9 @@ MoleculePotential::MoleculePotential(std::vector<PotentialTerm> terms, double x_
       throw std::invalid_argument("debye_length / length must be positive");
     if (t.kind == PotentialTerm::Kind::Power && !std::isfinite(t.m))
       throw std::invalid_argument("power exponent m must be finite");
+    if ((t.kind == PotentialTerm::Kind::Formula || t.kind == PotentialTerm::Kind::Table) &&
+        !t.custom)
+      throw std::invalid_argument("a formula or table term needs its Phi(x)");
   }
   set_regularization(x_reg);
 }
@@ -23,6 +29,14 @@ MoleculePotential::MoleculePotential(std::vector<PotentialTerm> terms, double x_
 void MoleculePotential::set_regularization(double x_reg) {
   if (!(x_reg >= 0) || !std::isfinite(x_reg))
     throw std::invalid_argument("x_reg must be >= 0 and finite");
+  // A table is not defined below its first sample: the regularization takes over there.
+  if (const double x0 = domain_start(); x0 > 0 && !(x_reg >= x0)) {
+    std::ostringstream m;
+    m << "a table law starts at its first sample x = " << x0
+      << ": give x_reg >= " << x0 << " (below x_reg the potential is continued by the "
+      << "regularization; got x_reg = " << x_reg << ")";
+    throw std::invalid_argument(m.str());
+  }
   x_reg_ = x_reg;
   if (x_reg_ > 0) {
     const PhiValue r = raw(x_reg_);
@@ -108,6 +122,8 @@ PhiValue MoleculePotential::raw(double x) const {
         d2 = p / (t.lambda * t.lambda);
         break;
       }
+      case PotentialTerm::Kind::Formula:
+      case PotentialTerm::Kind::Table: t.custom->evaluate(x, p, d1, d2); break;
     }
     v.phi += p;
     v.d1 += d1;
@@ -138,6 +154,13 @@ PhiValue MoleculePotential::evaluate_squared(double s) const {
   return raw(std::sqrt(s));
 }
 
+double MoleculePotential::domain_start() const {
+  double x0 = 0;
+  for (const auto& t : terms_)
+    if (t.custom) x0 = std::max(x0, t.custom->domain_start());
+  return x0;
+}
+
 bool MoleculePotential::single_power(double& k, double& m) const {
   if (terms_.size() != 1 || terms_[0].kind != PotentialTerm::Kind::Power) return false;
   k = terms_[0].k;
@@ -157,6 +180,8 @@ std::string MoleculePotential::describe() const {
         break;
       case PotentialTerm::Kind::Debye: os << t.k << " exp(-x/" << t.lambda << ")/x"; break;
       case PotentialTerm::Kind::SoftExponential: os << t.k << " exp(-x/" << t.lambda << ")"; break;
+      case PotentialTerm::Kind::Formula:
+      case PotentialTerm::Kind::Table: os << t.custom->describe(); break;
     }
   }
   if (x_reg_ > 0) os << " [regularized below " << x_reg_ << "]";

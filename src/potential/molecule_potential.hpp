@@ -11,6 +11,7 @@
 //   Phi(x) = P0 + P1 (s - s_reg) + P2/2 (s - s_reg)^2.
 // This is C2 in x, a polynomial of X (so g, h stay finite and smooth at X = 0: no NaN,
 // no direction singularity), and equal to the raw Phi for x >= x_reg.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -21,8 +22,10 @@ struct PhiValue {
   double g = 0, h = 0;             // see above
 };
 
+class CustomPotential;  // potential/custom_potential.hpp: formula and table laws
+
 struct PotentialTerm {
-  enum class Kind { Power, LennardJones, Debye, SoftExponential };
+  enum class Kind { Power, LennardJones, Debye, SoftExponential, Formula, Table };
   Kind kind = Kind::Power;
   // Power: k x^-m (Coulomb: m = 1; van der Waals: k < 0, m = 6; steric: k > 0, m = 12).
   // LennardJones: 4 epsilon ((sigma/x)^12 - (sigma/x)^6).
@@ -31,6 +34,9 @@ struct PotentialTerm {
   double k = 0, m = 0;
   double epsilon = 0, sigma = 0;
   double lambda = 0;
+  // Formula, Table: a user's Phi(x) (a compiled formula or a spline through samples),
+  // shared and immutable.
+  std::shared_ptr<const CustomPotential> custom;
 };
 
 class MoleculePotential {
@@ -53,6 +59,8 @@ class MoleculePotential {
   const std::vector<PotentialTerm>& terms() const { return terms_; }
   double regularization() const { return x_reg_; }
   void set_regularization(double x_reg);
+  // Smallest x at which the raw terms are defined (a table's first sample; 0 otherwise).
+  double domain_start() const;
   // Sum of pure power terms only: true with (k, m) when the potential is a single power law.
   bool single_power(double& k, double& m) const;
   std::string describe() const;
