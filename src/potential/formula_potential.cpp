@@ -314,8 +314,8 @@ class Compiler {
   }
   void deeper(int depth) {
     if (depth > FormulaPotential::kMaxDepth)
-      throw FormulaError("the formula nests deeper than " +
-                             std::to_string(FormulaPotential::kMaxDepth) + " levels",
+      throw FormulaError("the formula nests deeper than about " +
+                             std::to_string(FormulaPotential::kMaxDepth / 5) + " parentheses",
                          int(i_));
   }
 
@@ -502,7 +502,16 @@ void FormulaPotential::evaluate(double x, double& phi, double& d1, double& d2) c
     d1 = d2 = 0;
     return;
   }
-  Jet r[kMaxOperations + 1];
+  // Short programs (the usual laws) on the stack; a 6 kB array would cost a stack probe
+  // per call (stack clash protection), so long ones use a buffer per thread.
+  constexpr std::size_t kShort = 32;
+  Jet small[kShort + 1];
+  Jet* r = small;
+  if (program_.size() > kShort) {
+    thread_local std::vector<Jet> long_buffer;
+    long_buffer.resize(program_.size() + 1);
+    r = long_buffer.data();
+  }
   r[0] = {x, 1.0, 0.0};
   Jet* out = r + 1;
   for (const Instruction& I : program_) *out++ = apply(I, r[I.a], r[I.b]);

@@ -42,7 +42,7 @@ class FormulaPotential final : public CustomPotential {
  public:
   static constexpr std::size_t kMaxLength = 4000;      // characters of a formula
   static constexpr std::size_t kMaxOperations = 256;   // after simplification
-  static constexpr int kMaxDepth = 100;                // nesting of parentheses/operators
+  static constexpr int kMaxDepth = 500;  // grammar levels: about 100 nested parentheses
 
   // Throws FormulaError (syntax, unknown name, a parameter not used, a constant
   // subexpression that is not finite or divides by zero, too long).

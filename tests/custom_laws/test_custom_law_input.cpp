@@ -164,6 +164,8 @@ TEST(CustomLawInput, EveryFormulaKeyIsChecked) {
   const std::string deep = std::string(1000, '(') + "x" + std::string(1000, ')');
   EXPECT_NE(model_error("{type: formula, formula: \"" + deep + "\"}").find("nests deeper than"),
             std::string::npos);
+  const std::string fifty = std::string(50, '(') + "1/x" + std::string(50, ')');
+  EXPECT_EQ(model_error("{type: formula, formula: \"" + fifty + "\"}"), "");
   // a closed-form law has no formula
   const std::string closed = model_error(
       "{type: formula, formula: \"-1/x^6\"}\n    ssip: small_gap");
