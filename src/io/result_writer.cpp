@@ -65,6 +65,7 @@ model::StepRecord step_from_json(const nlohmann::json& s) {
   rec.residual_norms = s.at("residual_norms").get<std::vector<double>>();
   rec.increment_norms = s.at("increment_norms").get<std::vector<double>>();
   rec.energy = s.at("energy").get<double>();
+  if (s.contains("elastic_energy")) rec.elastic_energy = s.at("elastic_energy").get<double>();
   rec.seconds = s.at("seconds").get<double>();
   if (s.contains("phase")) rec.phase = s.at("phase").get<std::string>();
   if (s.contains("method")) rec.method = s.at("method").get<std::string>();
@@ -116,6 +117,7 @@ nlohmann::json step_to_json(const model::StepRecord& s) {
   if (!s.phase.empty()) st["phase"] = s.phase;
   if (!s.method.empty()) st["method"] = s.method;
   if (s.control) st["control"] = *s.control;
+  if (s.elastic_energy) st["elastic_energy"] = *s.elastic_energy;
   if (!s.interactions.empty()) {
     json a = json::array();
     for (const auto& i : s.interactions)

@@ -56,6 +56,9 @@ struct StepRecord {
   std::vector<double> residual_norms;   // per Newton iteration, before the update
   std::vector<double> increment_norms;  // per Newton iteration
   double energy = 0;                    // total potential energy at the converged state
+  // Its elastic part: the strain energy of the beams (eq. 19 summed over the elements),
+  // set by the step recorder; energy - elastic = interactions + penalty couplings.
+  std::optional<double> elastic_energy;
   double seconds = 0;
   // Support reactions at the converged state (as RunResult::reactions), so that a
   // force-displacement curve of a prescribed end needs result.json only.

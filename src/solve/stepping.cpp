@@ -17,10 +17,30 @@ model::Loading PhasePlan::at(double t) const {
           lerp(start.strengths, end.strengths)};
 }
 
+// Strain energy of every elastic element at `state` (all elements, also in a distributed
+// run: the state is complete on every rank).
+static double elastic_energy(const model::BeamModel& model, const model::NodalState& state) {
+  double total = 0;
+  std::vector<Eigen::Vector3d> x;
+  std::vector<Eigen::Matrix3d> R;
+  for (const model::ModelElement& me : model.elements()) {
+    if (!me.elastic) continue;
+    x.clear();
+    R.clear();
+    for (int n : me.nodes) {
+      x.push_back(state.x[n]);
+      R.push_back(state.q[n].toRotationMatrix());
+    }
+    total += me.element.energy(x, R);
+  }
+  return total;
+}
+
 void StepRecorder::converged(model::StepRecord rec, const model::NodalState& state,
                              const Eigen::VectorXd* residual,
                              const std::vector<double>* strengths) {
   if (residual) rec.reactions = model_.reactions(*residual);
+  if (!rec.elastic_energy) rec.elastic_energy = elastic_energy(model_, state);
   if (model_.has_interactions()) {
     model_.interaction_output(state, interactions_, couplings_, strengths);
     for (const auto& r : interactions_) rec.interactions.push_back(model::step_summary(r));

@@ -214,6 +214,8 @@ TEST(ResultInteractions, StepReadBackForRestartEqualsTheOriginal) {
     const model::StepRecord& s = r.steps[k];
     EXPECT_EQ(back.load_factor, s.load_factor);
     EXPECT_EQ(back.residual_norms, s.residual_norms);
+    ASSERT_TRUE(s.elastic_energy && back.elastic_energy);
+    EXPECT_EQ(*back.elastic_energy, *s.elastic_energy);
     ASSERT_EQ(back.reactions.size(), s.reactions.size());
     for (std::size_t i = 0; i < s.reactions.size(); ++i) {
       EXPECT_EQ(back.reactions[i].beam, s.reactions[i].beam);
