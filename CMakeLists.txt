@@ -19,6 +19,8 @@ find_package(CLI11 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(PkgConfig REQUIRED)
+# zlib (Debian: zlib1g-dev): the compressed VTU encoding (io/result_writer, vtkZLibDataCompressor)
+find_package(ZLIB REQUIRED)
 
 # SuiteSparse UMFPACK (Debian: libsuitesparse-dev) behind Eigen's UmfPackSupport: the
 # "umfpack" linear solver. Required: it is the direct solver for nonsymmetric tangents.
@@ -59,6 +61,7 @@ target_include_directories(sectio_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(sectio_core PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
                                          CLI11::CLI11 Threads::Threads
                                          OpenMP::OpenMP_CXX)
+target_link_libraries(sectio_core PRIVATE ZLIB::ZLIB)
 target_compile_options(sectio_core PUBLIC -Wall -Wextra)
 target_include_directories(sectio_core SYSTEM PUBLIC ${UMFPACK_INCLUDE_DIR})
 target_link_libraries(sectio_core PUBLIC ${UMFPACK_LIBRARY} ${SUITESPARSE_AMD_LIBRARY}

@@ -19,3 +19,8 @@ target_link_libraries(graded_molecular_cost PRIVATE sectio_core)
 # Issue 20.4: the memory estimate of model files (plain driver; BENCHMARKS.md "Memory estimate").
 add_executable(memory_estimate ${CMAKE_CURRENT_SOURCE_DIR}/memory_estimate.cpp)
 target_link_libraries(memory_estimate PRIVATE sectio_core)
+
+# Issue 19.4: size and write time of one VTU step per encoding (plain driver; BENCHMARKS.md
+# "VTU encoding").
+add_executable(vtu_write ${CMAKE_CURRENT_SOURCE_DIR}/vtu_write.cpp)
+target_link_libraries(vtu_write PRIVATE sectio_core)

@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(build-essential cmake ninja-build pkg-config
-          libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+          libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev zlib1g-dev
           libgtest-dev libgmock-dev libbenchmark-dev
           clang libclang-rt-14-dev valgrind
           python3 python3-numpy python3-vtk9 python3-matplotlib xvfb xauth

@@ -175,6 +175,7 @@ RunOutcome run_model_definition(const model::ModelDefinition& def, const std::st
       if (def.output.vtu) {
         vtu = std::make_unique<io::VtuSeriesWriter>(out_dir, "sectio");
         vtu->set_write_surface(def.output.surface);
+        vtu->set_format(def.output.vtu_format);
       }
     } catch (const std::exception& e) {
       outcome.status = kOutputFailed;

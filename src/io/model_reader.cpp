@@ -1472,8 +1472,13 @@ void Reader::solver(const YAML::Node& n, const std::string& path, model::SolverD
 
 void Reader::output(const YAML::Node& n, const std::string& path, model::OutputDefinition& o,
                     const std::vector<model::BeamDefinition>& beams) const {
-  const Map m = map(n, path, {"vtu", "every", "subdivisions", "surface", "track"});
+  const Map m = map(n, path, {"vtu", "vtu_format", "every", "subdivisions", "surface", "track"});
   if (auto* v = m.find("vtu")) o.vtu = boolean(*v, child(path, "vtu"));
+  if (auto* v = m.find("vtu_format")) {
+    using F = model::OutputDefinition::VtuFormat;
+    const std::string f = choice(*v, child(path, "vtu_format"), {"zlib", "raw", "ascii"});
+    o.vtu_format = f == "ascii" ? F::Ascii : f == "raw" ? F::Raw : F::Zlib;
+  }
   if (auto* v = m.find("every"))
     o.every = integer_in(*v, child(path, "every"), 1, std::numeric_limits<int>::max());
   if (auto* v = m.find("subdivisions"))

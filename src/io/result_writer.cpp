@@ -1,7 +1,11 @@
 #include "io/result_writer.hpp"
 #include "io/version.hpp"
 
+#include <zlib.h>
+
+#include <bit>
 #include <cerrno>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -10,6 +14,7 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 #include "so3/so3.hpp"
 
@@ -291,27 +296,119 @@ void add_vertex(Grid& g, const Vec3& x) {
   g.points.push_back(x);
 }
 
-void vectors(std::ostringstream& s, const std::string& name, const std::vector<Vec3>& v) {
-  s << "        <DataArray type=\"Float64\" Name=\"" << name
-    << "\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (const auto& p : v) s << "          " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
-  s << "        </DataArray>\n";
-}
-template <typename T>
-void scalars(std::ostringstream& s, const std::string& type, const std::string& name,
-             const std::vector<T>& v) {
-  s << "        <DataArray type=\"" << type << "\" Name=\"" << name << "\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < v.size(); ++i) s << (i % 8 == 0 ? "          " : " ") << v[i]
-                                                << (i % 8 == 7 || i + 1 == v.size() ? "\n" : "");
-  s << "        </DataArray>\n";
-}
+// The DataArray elements of one .vtu file in its encoding (docs/results.md, "Encoding").
+// ASCII: the values as text inside the element (17 significant digits: doubles read back
+// bit for bit). Raw and zlib: an empty element whose `offset` points into the file's
+// <AppendedData encoding="raw"> block, which starts with '_' and holds, per array, a UInt64
+// byte count and the bytes (raw), or VTK's compression header [number of blocks, block
+// size, size of the partial last block (0 if none), compressed size of each block] in UInt64
+// followed by the blocks, each compressed by zlib on its own (vtkZLibDataCompressor).
+// Every array starts at a multiple of 8 bytes from the '_' (padding between arrays; readers
+// seek to the offsets), and the '_' is placed so that this is a multiple of 8 in the file.
+class ArrayEncoder {
+ public:
+  using Format = model::OutputDefinition::VtuFormat;
+  ArrayEncoder(Format format, int zlib_level) : format_(format), level_(zlib_level) {}
 
-std::string to_vtu(const Grid& g, int step, double load_factor) {
+  void vectors(std::ostringstream& s, const std::string& name, const std::vector<Vec3>& v) {
+    s << "        <DataArray type=\"Float64\" Name=\"" << name << "\" NumberOfComponents=\"3\"";
+    if (format_ != Format::Ascii) {
+      std::vector<double> flat;
+      flat.reserve(3 * v.size());
+      for (const auto& p : v) flat.insert(flat.end(), {p.x(), p.y(), p.z()});
+      s << " format=\"appended\" offset=\"" << append(flat.data(), flat.size() * 8) << "\"/>\n";
+      return;
+    }
+    s << " format=\"ascii\">\n";
+    for (const auto& p : v) s << "          " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+    s << "        </DataArray>\n";
+  }
+  // Float64 (T = double), Int64 (T = long) or UInt8 (T = int: the cell types).
+  template <typename T>
+  void scalars(std::ostringstream& s, const std::string& type, const std::string& name,
+               const std::vector<T>& v) {
+    s << "        <DataArray type=\"" << type << "\" Name=\"" << name << "\"";
+    if (format_ != Format::Ascii) {
+      s << " format=\"appended\" offset=\"";
+      if constexpr (std::is_same_v<T, int>) {
+        const std::vector<std::uint8_t> bytes(v.begin(), v.end());
+        s << append(bytes.data(), bytes.size());
+      } else {
+        static_assert(sizeof(T) == 8, "Float64 / Int64 arrays");
+        s << append(v.data(), v.size() * 8);
+      }
+      s << "\"/>\n";
+      return;
+    }
+    s << " format=\"ascii\">\n";
+    for (std::size_t i = 0; i < v.size(); ++i) s << (i % 8 == 0 ? "          " : " ") << v[i]
+                                                  << (i % 8 == 7 || i + 1 == v.size() ? "\n" : "");
+    s << "        </DataArray>\n";
+  }
+
+  // Attributes of <VTKFile> after type and version.
+  std::string file_attributes() const {
+    std::string a = std::string("byte_order=\"") +
+                    (std::endian::native == std::endian::big ? "BigEndian" : "LittleEndian") +
+                    "\" header_type=\"UInt64\"";
+    if (format_ == Format::Zlib) a += " compressor=\"vtkZLibDataCompressor\"";
+    return a;
+  }
+  // The <AppendedData> element (empty for ASCII), given the length of the text before it.
+  std::string appended_element(std::size_t text_length) const {
+    if (format_ == Format::Ascii) return "";
+    std::string head = "  <AppendedData encoding=\"raw\">\n   ";
+    while ((text_length + head.size() + 1) % 8 != 0) head += ' ';
+    return head + "_" + data_ + "\n  </AppendedData>\n";
+  }
+
+ private:
+  // Uncompressed size of a zlib block (VTK's default, 32 KiB).
+  static constexpr std::size_t kBlock = 32768;
+
+  // Appends one array of `n` bytes; returns its offset from the '_'.
+  std::size_t append(const void* bytes, std::size_t n) {
+    const std::size_t offset = data_.size();
+    const auto* p = static_cast<const unsigned char*>(bytes);
+    auto word = [&](std::uint64_t w) { data_.append(reinterpret_cast<const char*>(&w), 8); };
+    if (format_ == Format::Raw) {
+      word(n);
+      data_.append(reinterpret_cast<const char*>(p), n);
+    } else {
+      const std::size_t blocks = (n + kBlock - 1) / kBlock;
+      word(blocks);
+      word(kBlock);
+      word(n % kBlock);
+      const std::size_t sizes = data_.size();
+      for (std::size_t b = 0; b < blocks; ++b) word(0);  // compressed sizes, filled in below
+      std::vector<unsigned char> out(compressBound(kBlock));
+      for (std::size_t b = 0; b < blocks; ++b) {
+        const std::size_t len = std::min(kBlock, n - b * kBlock);
+        uLongf out_len = out.size();
+        if (compress2(out.data(), &out_len, p + b * kBlock, len, level_) != Z_OK)
+          throw std::runtime_error("zlib compress2 failed");  // (Z_MEM_ERROR: out of memory)
+        const std::uint64_t w = out_len;
+        std::memcpy(data_.data() + sizes + 8 * b, &w, 8);
+        data_.append(reinterpret_cast<const char*>(out.data()), out_len);
+      }
+    }
+    data_.append((8 - data_.size() % 8) % 8, '\0');
+    return offset;
+  }
+
+  Format format_;
+  int level_;
+  std::string data_;  // the appended data after the '_'
+};
+
+std::string to_vtu(const Grid& g, int step, double load_factor,
+                   model::OutputDefinition::VtuFormat format, int zlib_level) {
+  ArrayEncoder a(format, zlib_level);
   std::ostringstream s;
   s << std::setprecision(17);
   s << "<?xml version=\"1.0\"?>\n"
-       "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
-       "header_type=\"UInt64\">\n  <UnstructuredGrid>\n    <FieldData>\n"
+       "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" "
+    << a.file_attributes() << ">\n  <UnstructuredGrid>\n    <FieldData>\n"
     << "      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">"
     << load_factor << "</DataArray>\n"
     << "      <DataArray type=\"Int64\" Name=\"step\" NumberOfTuples=\"1\" format=\"ascii\">"
@@ -319,15 +416,15 @@ std::string to_vtu(const Grid& g, int step, double load_factor) {
   s << "    <Piece NumberOfPoints=\"" << g.points.size() << "\" NumberOfCells=\"" << g.cells.size()
     << "\">\n      <PointData" << (g.normals.empty() ? "" : " Normals=\"" + g.normals + "\"")
     << ">\n";
-  for (const auto& [n, v] : g.point_vectors) vectors(s, n, v);
-  for (const auto& [n, v] : g.point_scalars) scalars(s, "Float64", n, v);
-  for (const auto& [n, v] : g.point_ints) scalars(s, "Int64", n, v);
+  for (const auto& [n, v] : g.point_vectors) a.vectors(s, n, v);
+  for (const auto& [n, v] : g.point_scalars) a.scalars(s, "Float64", n, v);
+  for (const auto& [n, v] : g.point_ints) a.scalars(s, "Int64", n, v);
   s << "      </PointData>\n      <CellData>\n";
-  for (const auto& [n, v] : g.cell_ints) scalars(s, "Int64", n, v);
-  for (const auto& [n, v] : g.cell_vectors) vectors(s, n, v);
-  for (const auto& [n, v] : g.cell_scalars) scalars(s, "Float64", n, v);
+  for (const auto& [n, v] : g.cell_ints) a.scalars(s, "Int64", n, v);
+  for (const auto& [n, v] : g.cell_vectors) a.vectors(s, n, v);
+  for (const auto& [n, v] : g.cell_scalars) a.scalars(s, "Float64", n, v);
   s << "      </CellData>\n      <Points>\n";
-  vectors(s, "Points", g.points);
+  a.vectors(s, "Points", g.points);
   s << "      </Points>\n      <Cells>\n";
   std::vector<long> conn, offsets;
   std::vector<int> types;
@@ -336,11 +433,13 @@ std::string to_vtu(const Grid& g, int step, double load_factor) {
     offsets.push_back(static_cast<long>(conn.size()));
     types.push_back(g.types[c]);
   }
-  scalars(s, "Int64", "connectivity", conn);
-  scalars(s, "Int64", "offsets", offsets);
-  scalars(s, "UInt8", "types", types);
-  s << "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
-  return s.str();
+  a.scalars(s, "Int64", "connectivity", conn);
+  a.scalars(s, "Int64", "offsets", offsets);
+  a.scalars(s, "UInt8", "types", types);
+  s << "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n";
+  std::string text = s.str();
+  text += a.appended_element(text.size());
+  return text + "</VTKFile>\n";
 }
 
 // Lagrange shape functions of n equally spaced nodes on [-1, 1] (as in the element).
@@ -630,7 +729,7 @@ void VtuSeriesWriter::write_step(int step, double load_factor,
   for (int p = 0; p < static_cast<int>(grids.size()); ++p) {
     const std::string file = base_ + "_" + names[p] + "_" + num.str() + ".vtu";
     const std::string path = (fs::path(dir_) / file).string();
-    write_file_atomically(path, to_vtu(grids[p], step, load_factor));
+    write_file_atomically(path, to_vtu(grids[p], step, load_factor, format_, zlib_level_));
     last_files_.push_back(path);
     // a repeated step number replaces its entry instead of duplicating it
     std::erase_if(entries_, [&](const Entry& e) { return e.file == file; });
@@ -641,7 +740,8 @@ void VtuSeriesWriter::write_step(int step, double load_factor,
   last_surface_file_.clear();
   if (!surface.points.empty()) {
     last_surface_file_ = (fs::path(dir_) / (base_ + "_surface_" + num.str() + ".vtu")).string();
-    write_file_atomically(last_surface_file_, to_vtu(surface, step, load_factor));
+    write_file_atomically(last_surface_file_,
+                          to_vtu(surface, step, load_factor, format_, zlib_level_));
   }
 
   std::ostringstream pvd;

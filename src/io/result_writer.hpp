@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "io/safe_file.hpp"
+#include "model/model_definition.hpp"
 #include "model/run_result.hpp"
 
 namespace sectio::io {
@@ -26,7 +27,8 @@ nlohmann::json step_to_json(const model::StepRecord& step);
 model::StepRecord step_from_json(const nlohmann::json& step);
 
 // ParaView series in `output_dir` (created if missing). Each write_step writes three
-// ASCII XML UnstructuredGrid files, registered in `<basename>.pvd` as parts of the
+// VTK XML UnstructuredGrid files (zlib-compressed appended binary unless set_format says
+// otherwise; docs/results.md, "Encoding"), registered in `<basename>.pvd` as parts of the
 // same time step (timestep = load factor):
 //   part 0  <basename>_curve_<step>.vtu  smooth centerline, one polyline per element
 //   part 1  <basename>_nodes_<step>.vtu  nodes as vertex cells, with triads
@@ -49,6 +51,10 @@ class VtuSeriesWriter {
   explicit VtuSeriesWriter(std::string output_dir, std::string basename = "sectio");
   // Whether write_step also writes the section surface file (default: false).
   void set_write_surface(bool on) { write_surface_ = on; }
+  // Encoding of the .vtu files written from now on (default: zlib).
+  void set_format(model::OutputDefinition::VtuFormat f) { format_ = f; }
+  // zlib level of the zlib format (1..9, default 1; bench/vtu_write compares levels).
+  void set_zlib_level(int level) { zlib_level_ = level; }
 
   void write_step(int step, double load_factor, const std::vector<model::BeamSnapshot>& beams,
                   const std::vector<model::InteractionRecord>& interactions = {},
@@ -63,6 +69,8 @@ class VtuSeriesWriter {
 
  private:
   bool write_surface_ = false;
+  model::OutputDefinition::VtuFormat format_ = model::OutputDefinition::VtuFormat::Zlib;
+  int zlib_level_ = 1;
   struct Entry {
     double timestep;
     int part;

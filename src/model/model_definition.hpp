@@ -249,6 +249,9 @@ struct OutputDefinition {
   // also write the swept section surface per step (sectio_surface_NNNNN.vtu); off by
   // default: it is ~10x the size of the curve file and dominates the run time of small models
   bool surface = false;
+  // Encoding of the .vtu files (docs/results.md, "Encoding"): VTK XML appended data,
+  // raw binary or zlib-compressed in VTK's block layout (default), or ASCII text
+  enum class VtuFormat { Ascii, Raw, Zlib } vtu_format = VtuFormat::Zlib;
   // Nodes whose displacement is written per step to history.csv (and result.json steps)
   std::vector<NodeRef> track;
 };

@@ -193,6 +193,7 @@ TEST(ModelReader, DefaultsOfAMinimalFile) {
   EXPECT_EQ(m.solver.load_steps, s0.load_steps);
   EXPECT_EQ(m.solver.linear_solver, s0.linear_solver);
   EXPECT_EQ(m.output.subdivisions, o0.subdivisions);
+  EXPECT_EQ(m.output.vtu_format, model::OutputDefinition::VtuFormat::Zlib);
   EXPECT_TRUE(m.supports.empty());
   EXPECT_EQ(m.beams[0].geometry.e2, Eigen::Vector3d::Zero());
 }
@@ -413,6 +414,10 @@ std::vector<Bad> battery() {
        "expected a number in (0, 1]"},
       {"output_vtu_not_bool", model_with("", "output: {vtu: maybe}\n"), 9, "output.vtu",
        "expected true or false, got maybe"},
+      {"output_vtu_format_unknown", model_with("", "output: {vtu_format: binary}\n"), 9,
+       "output.vtu_format", "unknown value 'binary'; expected one of zlib, raw, ascii"},
+      {"output_vtu_format_not_a_string", model_with("", "output:\n  vtu_format: [zlib]\n"), 10,
+       "output.vtu_format", "expected a string, got a list"},
       {"duplicated_key", model_with("    order: 3\n"), 9, "beams[0].order", "duplicated key 'order'"},
       {"load_without_type", model_with("", "loads:\n  - {beam: cantilever, q: [0, 0, 1]}\n"), 10,
        "loads[0].type", "missing required key 'type'"},
@@ -485,6 +490,23 @@ TEST(ModelReader, MalformedInputsNameLineKeyAndExpectation) {
     } catch (const std::exception& e) {
       ADD_FAILURE() << c.name << ": wrong exception type: " << e.what();
     }
+  }
+}
+
+TEST(ModelReader, OutputVtuFormatValuesAndTheLocatedError) {
+  using F = model::OutputDefinition::VtuFormat;
+  for (const auto& [text, format] : std::vector<std::pair<std::string, F>>{
+           {"ascii", F::Ascii}, {"raw", F::Raw}, {"zlib", F::Zlib}})
+    EXPECT_EQ(read_model_string(model_with("", "output: {vtu_format: " + text + "}\n"), "m.yaml")
+                  .output.vtu_format,
+              format)
+        << text;
+  try {
+    read_model_string(model_with("", "output: {vtu: true, vtu_format: Zlib}\n"), "model.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "model.yaml:9:33: output.vtu_format: unknown value 'Zlib' (did you "
+                           "mean 'zlib'?); expected one of zlib, raw, ascii");
   }
 }
 

@@ -251,6 +251,7 @@ TEST(ResultInteractions, VtuSeriesHasInteractionAndCouplingParts) {
   const model::RunResult& r = s.sol.result;
   const fs::path dir = fresh_dir("interactions_vtu");
   io::VtuSeriesWriter w(dir.string());
+  w.set_format(model::OutputDefinition::VtuFormat::Ascii);  // the checks read the text
   w.write_step(3, 1.0, r.final_state, r.interactions, r.couplings);
   ASSERT_EQ(w.last_files().size(), 5u);
   const std::string pvd = slurp(w.pvd_path());

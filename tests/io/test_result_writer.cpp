@@ -3,8 +3,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <zlib.h>
+
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -117,14 +121,72 @@ bool balanced_xml(const std::string& s) {
   return stack.empty() && s.rfind("<?xml", 0) == 0;
 }
 
+// ---- the appended encodings, decoded here independently of the writer ----------------
+// The XML part of a .vtu (everything before <AppendedData>, closed), or the file itself.
+std::string xml_part(const std::string& s) {
+  const std::size_t a = s.find("<AppendedData");
+  return a == std::string::npos ? s : s.substr(0, a) + "</VTKFile>\n";
+}
+
+std::uint64_t word(const std::string& s, std::size_t at) {
+  std::uint64_t w;
+  std::memcpy(&w, s.data() + at, 8);
+  return w;
+}
+
+// The bytes of the appended array at `offset`: UInt64 count + bytes (raw), or VTK's
+// compression header [blocks, block size, last partial size, compressed sizes] + blocks.
+std::string appended_bytes(const std::string& s, std::size_t offset) {
+  const std::size_t start = s.find('_', s.find("<AppendedData")) + 1;
+  std::size_t at = start + offset;
+  if (s.find("compressor=\"vtkZLibDataCompressor\"") == std::string::npos)
+    return s.substr(at + 8, word(s, at));
+  const std::uint64_t blocks = word(s, at), size = word(s, at + 8), last = word(s, at + 16);
+  std::string out;
+  std::size_t data = at + 24 + 8 * blocks;
+  for (std::uint64_t b = 0; b < blocks; ++b) {
+    const std::uint64_t csize = word(s, at + 24 + 8 * b);
+    uLongf len = (b + 1 == blocks && last != 0) ? last : size;
+    std::string block(len, '\0');
+    EXPECT_EQ(uncompress(reinterpret_cast<Bytef*>(block.data()), &len,
+                         reinterpret_cast<const Bytef*>(s.data() + data), csize),
+              Z_OK);
+    out += block.substr(0, len);
+    data += csize;
+  }
+  return out;
+}
+
+// The values of the DataArray `name` (the first of that name), ASCII or appended.
 std::vector<double> data_array(const std::string& s, const std::string& name) {
-  const std::regex re("<DataArray[^>]*Name=\"" + name + "\"[^>]*>([^<]*)</DataArray>");
+  const std::string x = xml_part(s);
   std::smatch m;
-  if (!std::regex_search(s, m, re)) return {};
+  const std::regex appended("<DataArray type=\"(\\w+)\" Name=\"" + name +
+                            "\"[^>]*format=\"appended\" offset=\"(\\d+)\"/>");
+  if (std::regex_search(x, m, appended)) {
+    const std::string bytes = appended_bytes(s, std::stoul(m[2].str()));
+    std::vector<double> v;
+    const std::string type = m[1].str();
+    const std::size_t w = type == "UInt8" ? 1 : 8;
+    for (std::size_t i = 0; i + w <= bytes.size(); i += w) {
+      if (w == 1) {
+        v.push_back(static_cast<unsigned char>(bytes[i]));
+        continue;
+      }
+      std::int64_t n;
+      double d;
+      std::memcpy(&n, bytes.data() + i, 8);
+      std::memcpy(&d, bytes.data() + i, 8);
+      v.push_back(type == "Int64" ? static_cast<double>(n) : d);
+    }
+    return v;
+  }
+  const std::regex re("<DataArray[^>]*Name=\"" + name + "\"[^>]*>([^<]*)</DataArray>");
+  if (!std::regex_search(x, m, re)) return {};
   std::istringstream in(m[1].str());
   std::vector<double> v;
-  double x;
-  while (in >> x) v.push_back(x);
+  double x1;
+  while (in >> x1) v.push_back(x1);
   return v;
 }
 
@@ -182,66 +244,89 @@ TEST(ResultJson, RotationVectorStaysWithinPi) {
   EXPECT_GE(j["final_state"][0]["nodes"][0]["quaternion"][0].get<double>(), 0.0);
 }
 
+// Every encoding (output.vtu_format): the same arrays, decoded by this file's own reader.
 TEST(VtuSeries, WellFormedFilesWithDeclaredArrays) {
-  const RigidBeam b(0.7, Vector3d(0, 1, 1));
-  const fs::path dir = fresh_dir("vtu");
-  sectio::io::VtuSeriesWriter w((dir / "out").string(), "run");
-  for (int s = 1; s <= 3; ++s) w.write_step(s, 0.25 * s, {b.snap});
-  ASSERT_EQ(w.last_files().size(), 3u);
+  using Format = model::OutputDefinition::VtuFormat;
+  for (const Format format : {Format::Ascii, Format::Raw, Format::Zlib}) {
+    SCOPED_TRACE("vtu_format " + std::to_string(static_cast<int>(format)));
+    const RigidBeam b(0.7, Vector3d(0, 1, 1));
+    const fs::path dir = fresh_dir("vtu" + std::to_string(static_cast<int>(format)));
+    sectio::io::VtuSeriesWriter w((dir / "out").string(), "run");
+    w.set_format(format);
+    for (int s = 1; s <= 3; ++s) w.write_step(s, 0.25 * s, {b.snap});
+    ASSERT_EQ(w.last_files().size(), 3u);
 
-  const std::string pvd = slurp(w.pvd_path());
-  EXPECT_TRUE(balanced_xml(pvd));
-  const std::regex ds(R"re(<DataSet timestep="([^"]+)" group="" part="(\d)" name="(\w+)" file="([^"]+)"/>)re");
-  int count = 0;
-  for (auto it = std::sregex_iterator(pvd.begin(), pvd.end(), ds); it != std::sregex_iterator(); ++it) {
-    const auto& m = *it;
-    EXPECT_EQ(std::stoi(m[2].str()), count % 3);
-    EXPECT_DOUBLE_EQ(std::stod(m[1].str()), 0.25 * (count / 3 + 1));
-    EXPECT_TRUE(fs::exists(dir / "out" / m[4].str())) << m[4];
-    ++count;
+    const std::string pvd = slurp(w.pvd_path());
+    EXPECT_TRUE(balanced_xml(pvd));
+    const std::regex ds(R"re(<DataSet timestep="([^"]+)" group="" part="(\d)" name="(\w+)" file="([^"]+)"/>)re");
+    int count = 0;
+    for (auto it = std::sregex_iterator(pvd.begin(), pvd.end(), ds); it != std::sregex_iterator(); ++it) {
+      const auto& m = *it;
+      EXPECT_EQ(std::stoi(m[2].str()), count % 3);
+      EXPECT_DOUBLE_EQ(std::stod(m[1].str()), 0.25 * (count / 3 + 1));
+      EXPECT_TRUE(fs::exists(dir / "out" / m[4].str())) << m[4];
+      ++count;
+    }
+    EXPECT_EQ(count, 9);
+
+    // curve: 2 elements x 4 subdivisions + 1 shared points, one polyline per element
+    const std::string curve = slurp(w.last_files()[0]);
+    EXPECT_TRUE(balanced_xml(xml_part(curve)));
+    EXPECT_EQ(attribute(curve, "NumberOfPoints"), 9);
+    EXPECT_EQ(attribute(curve, "NumberOfCells"), 2);
+    EXPECT_NE(curve.find("byte_order=\"LittleEndian\" header_type=\"UInt64\""), std::string::npos);
+    EXPECT_EQ(curve.find("compressor=") != std::string::npos, format == Format::Zlib);
+    EXPECT_EQ(curve.find("format=\"ascii\"", curve.find("<Piece")) != std::string::npos,
+              format == Format::Ascii);
+    if (format != Format::Ascii) {
+      // appended data: '_' then the arrays, each at a multiple of 8 bytes in the file
+      const std::size_t start = curve.find('_', curve.find("<AppendedData encoding=\"raw\">")) + 1;
+      EXPECT_EQ(start % 8, 0u);
+      const std::regex offset("offset=\"(\\d+)\"");
+      const std::string x = xml_part(curve);
+      int arrays = 0;
+      for (auto it = std::sregex_iterator(x.begin(), x.end(), offset); it != std::sregex_iterator();
+           ++it, ++arrays)
+        EXPECT_EQ(std::stoul((*it)[1].str()) % 8, 0u) << (*it)[0];
+      EXPECT_EQ(arrays, 15);  // 6 + 2 + 1 point arrays, 2 cell arrays, points, 3 cell arrays
+      EXPECT_EQ(curve.substr(curve.size() - 30), "\n  </AppendedData>\n</VTKFile>\n");
+    }
+    const auto pts = data_array(curve, "Points");
+    const auto disp = data_array(curve, "displacement");
+    const auto g2 = data_array(curve, "g2");
+    ASSERT_EQ(pts.size(), 27u);
+    ASSERT_EQ(disp.size(), 27u);
+    ASSERT_EQ(g2.size(), 27u);
+    for (int k = 0; k < 9; ++k) {
+      const Vector3d X(0.5 * k, 0, 0);  // reference point, from the closed form
+      const Vector3d x(pts[3 * k], pts[3 * k + 1], pts[3 * k + 2]);
+      const Vector3d u(disp[3 * k], disp[3 * k + 1], disp[3 * k + 2]);
+      EXPECT_LT((x - (b.Q * X + b.t)).norm(), 1e-14);
+      EXPECT_LT((u - (b.Q * X + b.t - X)).norm(), 1e-13) << k;
+      EXPECT_LT((Vector3d(g2[3 * k], g2[3 * k + 1], g2[3 * k + 2]) - b.Q.col(1)).norm(), 1e-15);
+    }
+    EXPECT_EQ(data_array(curve, "connectivity"), (std::vector<double>{0, 1, 2, 3, 4, 4, 5, 6, 7, 8}));
+    EXPECT_EQ(data_array(curve, "types"), (std::vector<double>{4, 4}));
+    EXPECT_EQ(data_array(curve, "TimeValue"), std::vector<double>{0.75});
+
+    const std::string nodes = slurp(w.last_files()[1]);
+    EXPECT_TRUE(balanced_xml(xml_part(nodes)));
+    EXPECT_EQ(attribute(nodes, "NumberOfPoints"), 5);
+    EXPECT_EQ(data_array(nodes, "g1").size(), 15u);
+    EXPECT_EQ(data_array(nodes, "types"), std::vector<double>(5, 1.0));
+    const auto rv = data_array(nodes, "rotation_vector");
+    EXPECT_NEAR(Vector3d(rv[0], rv[1], rv[2]).norm(), 0.7, 1e-14);
+
+    const std::string gauss = slurp(w.last_files()[2]);
+    EXPECT_TRUE(balanced_xml(xml_part(gauss)));
+    EXPECT_EQ(attribute(gauss, "NumberOfPoints"), 4);
+    for (const char* a : {"F", "M", "Gamma", "Omega"}) EXPECT_EQ(data_array(gauss, a).size(), 12u) << a;
+    EXPECT_EQ(data_array(gauss, "F")[11], 4.0);
+
+    for (const auto& e : fs::directory_iterator(dir / "out"))
+      EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+    fs::remove_all(dir);
   }
-  EXPECT_EQ(count, 9);
-
-  // curve: 2 elements x 4 subdivisions + 1 shared points, one polyline per element
-  const std::string curve = slurp(w.last_files()[0]);
-  EXPECT_TRUE(balanced_xml(curve));
-  EXPECT_EQ(attribute(curve, "NumberOfPoints"), 9);
-  EXPECT_EQ(attribute(curve, "NumberOfCells"), 2);
-  const auto pts = data_array(curve, "Points");
-  const auto disp = data_array(curve, "displacement");
-  const auto g2 = data_array(curve, "g2");
-  ASSERT_EQ(pts.size(), 27u);
-  ASSERT_EQ(disp.size(), 27u);
-  ASSERT_EQ(g2.size(), 27u);
-  for (int k = 0; k < 9; ++k) {
-    const Vector3d X(0.5 * k, 0, 0);  // reference point, from the closed form
-    const Vector3d x(pts[3 * k], pts[3 * k + 1], pts[3 * k + 2]);
-    const Vector3d u(disp[3 * k], disp[3 * k + 1], disp[3 * k + 2]);
-    EXPECT_LT((x - (b.Q * X + b.t)).norm(), 1e-14);
-    EXPECT_LT((u - (b.Q * X + b.t - X)).norm(), 1e-13) << k;
-    EXPECT_LT((Vector3d(g2[3 * k], g2[3 * k + 1], g2[3 * k + 2]) - b.Q.col(1)).norm(), 1e-15);
-  }
-  EXPECT_EQ(data_array(curve, "connectivity"), (std::vector<double>{0, 1, 2, 3, 4, 4, 5, 6, 7, 8}));
-  EXPECT_EQ(data_array(curve, "types"), (std::vector<double>{4, 4}));
-  EXPECT_EQ(data_array(curve, "TimeValue"), std::vector<double>{0.75});
-
-  const std::string nodes = slurp(w.last_files()[1]);
-  EXPECT_TRUE(balanced_xml(nodes));
-  EXPECT_EQ(attribute(nodes, "NumberOfPoints"), 5);
-  EXPECT_EQ(data_array(nodes, "g1").size(), 15u);
-  EXPECT_EQ(data_array(nodes, "types"), std::vector<double>(5, 1.0));
-  const auto rv = data_array(nodes, "rotation_vector");
-  EXPECT_NEAR(Vector3d(rv[0], rv[1], rv[2]).norm(), 0.7, 1e-14);
-
-  const std::string gauss = slurp(w.last_files()[2]);
-  EXPECT_TRUE(balanced_xml(gauss));
-  EXPECT_EQ(attribute(gauss, "NumberOfPoints"), 4);
-  for (const char* a : {"F", "M", "Gamma", "Omega"}) EXPECT_EQ(data_array(gauss, a).size(), 12u) << a;
-  EXPECT_EQ(data_array(gauss, "F")[11], 4.0);
-
-  for (const auto& e : fs::directory_iterator(dir / "out"))
-    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
-  fs::remove_all(dir);
 }
 
 TEST(AtomicWrite, ReplacesWholeFileAndLeavesNoTemporary) {
@@ -284,4 +369,45 @@ TEST(VtuSeries, PvdIsValidAfterEveryStepAndRepeatedStepReplaces) {
                           std::sregex_iterator()),
             3);
   fs::remove_all(dir);
+}
+
+// zlib blocks of 32 KiB: a curve of n points in one polyline gives Points of 24 n bytes and
+// connectivity of 8 n bytes; n = 4096 fills whole blocks exactly (no partial last block:
+// header word 3 is 0), n = 5000 ends in a partial block. The values come back bit for bit.
+TEST(VtuSeries, ZlibBlocksOfLargeArraysRoundTripExactly) {
+  using Format = model::OutputDefinition::VtuFormat;
+  for (const int n : {4096, 5000}) {
+    SCOPED_TRACE("curve points " + std::to_string(n));
+    model::BeamSnapshot s;
+    s.name = "long";
+    s.X = {Vector3d(0, 0, 0), Vector3d(1, 0, 0)};
+    s.x = s.X;
+    s.R = {Matrix3d::Identity(), Matrix3d::Identity()};
+    for (int k = 0; k < n; ++k)  // values with all 53 mantissa bits in use
+      s.curve.push_back(Vector3d(std::sqrt(2.0 + k), std::sin(k) / 3.0, -k * M_PI * 1e-300));
+    const fs::path dir = fresh_dir("zlib_blocks_" + std::to_string(n));
+    sectio::io::VtuSeriesWriter w(dir.string());
+    w.set_format(Format::Zlib);
+    w.write_step(1, 1.0, {s});
+    const std::string curve = slurp(w.last_files()[0]);
+    const std::string x = xml_part(curve);
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(
+        x, m, std::regex(R"re(Name="Points" NumberOfComponents="3" format="appended" offset="(\d+)")re")));
+    const std::size_t start = curve.find('_', curve.find("<AppendedData")) + 1;
+    const std::size_t at = start + std::stoul(m[1].str());
+    const std::uint64_t bytes = 24ull * n;
+    EXPECT_EQ(word(curve, at), (bytes + 32767) / 32768);  // number of blocks
+    EXPECT_EQ(word(curve, at + 8), 32768u);               // block size
+    EXPECT_EQ(word(curve, at + 16), bytes % 32768);       // partial last block (0: none)
+    const std::vector<double> pts = data_array(curve, "Points");
+    ASSERT_EQ(pts.size(), 3u * n);
+    for (int k = 0; k < n; ++k)
+      for (int c = 0; c < 3; ++c)
+        ASSERT_EQ(std::memcmp(&pts[3 * k + c], &s.curve[k](c), 8), 0) << k << " " << c;
+    const std::vector<double> conn = data_array(curve, "connectivity");
+    ASSERT_EQ(conn.size(), std::size_t(n));
+    for (int k = 0; k < n; ++k) ASSERT_EQ(conn[k], k);
+    fs::remove_all(dir);
+  }
 }

@@ -1,0 +1,195 @@
+#!/usr/bin/python3
+"""The three VTU encodings (output.vtu_format: ascii, raw, zlib) of one run, read back.
+
+Usage (ctest): /usr/bin/python3 test_vtu_encodings.py <sectio binary> <source dir>
+
+Runs examples/crosslinked_network/network.yaml (19 fibres, an interaction, couplings) for 2
+load steps with the section surface on, once per encoding (OMP_NUM_THREADS=1: the three
+solves are the same to the bit), then for every .vtu file of every step and part:
+- VTK's own reader (vtkXMLUnstructuredGridReader, as ParaView reads them) loads it without
+  an error or warning;
+- points, connectivity, offsets, cell types, every point, cell and field array of the raw and
+  the zlib file equal those of the ASCII file bit for bit (tolerance 0: the ASCII file has 17
+  significant digits, which read back to the same double; the same names, types, shapes);
+- binary files: byte_order LittleEndian, header_type UInt64, compressor
+  vtkZLibDataCompressor for zlib only, the appended data start and every array offset at a
+  multiple of 8 bytes, and a second reader written here (numpy + zlib, from the format as
+  VTK documents it) gives the same arrays bit for bit;
+- sizes: raw below half of ASCII, zlib below raw.
+And a bad value (--set output.vtu_format=binary) is refused with exit 2, the key path and
+the allowed values. Exit status 0 on success, 1 with a message on failure.
+"""
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import zlib
+
+
+def fail(msg):
+    print("FAIL: " + msg)
+    sys.exit(1)
+
+
+def own_reader(path, np):
+    """{array name: numpy array} of an appended-binary VTU file, decoded from the format
+    (VTK's "VTK XML formats": '_' then per array a UInt64 byte count and the bytes, or the
+    compression header [blocks, block size, last partial size, compressed sizes] and blocks)."""
+    data = open(path, "rb").read()
+    a = data.index(b"<AppendedData")
+    xml = data[:a].decode()
+    start = data.index(b"_", data.index(b">", a)) + 1
+    root = re.search(r"<VTKFile[^>]*>", xml).group(0)
+    order = "<" if 'byte_order="LittleEndian"' in root else ">"
+    zipped = 'compressor="vtkZLibDataCompressor"' in root
+    u64 = np.dtype(order + "u8")
+    types = {"Float64": order + "f8", "Int64": order + "i8", "UInt8": "u1"}
+    out = {}
+    for m in re.finditer(r'<DataArray type="(\w+)" Name="(\w+)"( NumberOfComponents="3")? '
+                         r'format="appended" offset="(\d+)"/>', xml):
+        at = start + int(m.group(4))
+        if zipped:
+            blocks, size, last = np.frombuffer(data, u64, 3, at)
+            sizes = np.frombuffer(data, u64, int(blocks), at + 24)
+            pos, raw = at + 24 + 8 * int(blocks), b""
+            for k, c in enumerate(sizes):
+                block = zlib.decompress(data[pos:pos + int(c)])
+                want = last if (k + 1 == blocks and last) else size
+                if len(block) != want:
+                    fail(f"{path}: {m.group(2)} block {k} has {len(block)} bytes, not {want}")
+                raw += block
+                pos += int(c)
+        else:
+            n = int(np.frombuffer(data, u64, 1, at)[0])
+            raw = data[at + 8:at + 8 + n]
+        v = np.frombuffer(raw, types[m.group(1)])
+        # keys as read() names them: "point NAME", "cell NAME", Points, connectivity, ...
+        section = max(("<PointData", "<CellData", "<Points>", "<Cells>"),
+                      key=lambda t: xml.rfind(t, 0, m.start()))
+        key = {"<PointData": "point ", "<CellData": "cell "}.get(section, "") + m.group(2)
+        if key in out:
+            fail(f"{path}: two arrays '{key}'")
+        out[key] = v.reshape(-1, 3) if m.group(3) else v
+    return out
+
+
+def main():
+    if len(sys.argv) != 3:
+        fail("usage: test_vtu_encodings.py <sectio binary> <source dir>")
+    sectio, source = sys.argv[1], sys.argv[2]
+    try:
+        import numpy as np
+        import vtk
+        from vtk.util.numpy_support import vtk_to_numpy
+    except ImportError as e:
+        fail(f"needs python3-vtk9 and python3-numpy: {e}")
+    model = os.path.join(source, "examples", "crosslinked_network", "network.yaml")
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    messages = vtk.vtkStringOutputWindow()  # VTK's errors and warnings, collected
+    vtk.vtkOutputWindow.SetInstance(messages)
+
+    def read(path):
+        r = vtk.vtkXMLUnstructuredGridReader()
+        r.SetFileName(path)
+        r.Update()
+        said = messages.GetOutput()
+        if said.strip():
+            fail(f"VTK's reader on {path}:\n{said}")
+        g = r.GetOutput()
+        if g is None or g.GetNumberOfPoints() == 0:
+            fail(f"VTK read no points from {path}")
+        cells = g.GetCells()
+        arrays = {"Points": vtk_to_numpy(g.GetPoints().GetData()),
+                  "connectivity": vtk_to_numpy(cells.GetConnectivityArray()),
+                  "offsets": vtk_to_numpy(cells.GetOffsetsArray()),
+                  "types": vtk_to_numpy(g.GetCellTypesArray())}
+        for kind, d in (("point", g.GetPointData()), ("cell", g.GetCellData()),
+                        ("field", g.GetFieldData())):
+            for i in range(d.GetNumberOfArrays()):
+                arrays[kind + " " + d.GetArrayName(i)] = vtk_to_numpy(d.GetArray(i))
+        return arrays
+
+    def same(a, b):
+        return (a.dtype == b.dtype and a.shape == b.shape
+                and np.array_equal(np.ascontiguousarray(a).view(np.uint8),
+                                   np.ascontiguousarray(b).view(np.uint8)))
+
+    with tempfile.TemporaryDirectory(prefix="sectio_vtu_enc_") as tmp:
+        out = {}
+        for enc in ("ascii", "raw", "zlib"):
+            out[enc] = os.path.join(tmp, enc)
+            run = subprocess.run([sectio, "run", model, "--out", out[enc], "-q",
+                                  "--set", "solver.load_steps=2", "--set", "output.surface=true",
+                                  "--set", f"output.vtu_format={enc}"],
+                                 capture_output=True, text=True, timeout=600, env=env)
+            if run.returncode != 0:
+                fail(f"sectio run ({enc}) exited with {run.returncode}\n{run.stdout}\n{run.stderr}")
+        files = sorted(f for f in os.listdir(out["ascii"]) if f.endswith(".vtu"))
+        parts = {re.sub(r"_\d+\.vtu$", "", f) for f in files}
+        want = {"sectio_" + p for p in ("curve", "nodes", "gauss", "interaction", "couplings",
+                                        "surface")}
+        if parts != want:
+            fail(f"parts {sorted(parts)}, expected {sorted(want)}")
+        if len(files) != 2 * len(want):
+            fail(f"{len(files)} .vtu files for 2 steps and {len(want)} parts")
+        for enc in ("raw", "zlib"):
+            if sorted(f for f in os.listdir(out[enc]) if f.endswith(".vtu")) != files:
+                fail(f"the {enc} run wrote other files than the ascii run")
+
+        compared, largest = 0, 0
+        size = {enc: 0 for enc in out}
+        for f in files:
+            text = read(os.path.join(out["ascii"], f))
+            size["ascii"] += os.path.getsize(os.path.join(out["ascii"], f))
+            for enc in ("raw", "zlib"):
+                path = os.path.join(out[enc], f)
+                size[enc] += os.path.getsize(path)
+                head = open(path, "rb").read(400).decode(errors="replace")
+                root = re.search(r"<VTKFile[^>]*>", head).group(0)
+                for attr in ('byte_order="LittleEndian"', 'header_type="UInt64"'):
+                    if attr not in root:
+                        fail(f"{path}: no {attr} in {root}")
+                if ('compressor="vtkZLibDataCompressor"' in root) != (enc == "zlib"):
+                    fail(f"{path}: compressor attribute wrong for {enc}: {root}")
+                data = open(path, "rb").read()
+                start = data.index(b"_", data.index(b"<AppendedData encoding=\"raw\">")) + 1
+                offsets = [int(o) for o in re.findall(rb'offset="(\d+)"', data[:start])]
+                if start % 8 or any(o % 8 for o in offsets):
+                    fail(f"{path}: appended data at byte {start}, offsets {offsets}: not 8-aligned")
+                binary = read(path)
+                if binary.keys() != text.keys():
+                    fail(f"{path}: arrays {sorted(binary.keys() ^ text.keys())} differ from ascii")
+                for name, a in text.items():
+                    if not same(a, binary[name]):
+                        fail(f"{path}: '{name}' differs from the ascii file "
+                             f"({a.dtype}{a.shape} vs {binary[name].dtype}{binary[name].shape})")
+                    largest = max(largest, a.nbytes)
+                    compared += 1
+                mine = own_reader(path, np)
+                for name, a in mine.items():
+                    # (VTK's cell array holds the offsets with a leading 0)
+                    b = text[name][1:] if name == "offsets" else text.get(name)
+                    if b is None or not same(a, b):
+                        fail(f"{path}: the own reader's '{name}' differs from VTK's")
+                    compared += 1
+                if len(mine) != len(text) - 2:  # all but the field data (ASCII inline)
+                    fail(f"{path}: the own reader found {len(mine)} arrays, VTK {len(text)}")
+        if not size["raw"] < 0.5 * size["ascii"] or not size["zlib"] < size["raw"]:
+            fail(f"sizes ascii {size['ascii']}, raw {size['raw']}, zlib {size['zlib']} bytes")
+
+        bad = subprocess.run([sectio, "run", model, "--out", os.path.join(tmp, "bad"),
+                              "--set", "output.vtu_format=binary"],
+                             capture_output=True, text=True, timeout=120, env=env)
+        if bad.returncode != 2 or "output.vtu_format: unknown value 'binary'" not in bad.stderr \
+                or "expected one of zlib, raw, ascii" not in bad.stderr:
+            fail(f"vtu_format binary: exit {bad.returncode}\n{bad.stderr}")
+        print(f"OK: {len(files)} files x 2 binary encodings, {compared} arrays bit for bit "
+              f"(largest {largest} bytes); sizes ascii {size['ascii']}, raw {size['raw']} "
+              f"({size['raw'] / size['ascii']:.3f}), zlib {size['zlib']} "
+              f"({size['zlib'] / size['ascii']:.3f}) bytes")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
