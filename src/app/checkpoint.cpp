@@ -247,12 +247,20 @@ Checkpointer::Checkpointer(std::string out_dir, std::string model_hash,
     }
     std::error_code ec;
     if (const fs::path plots = dir / "plots"; fs::is_directory(fs::symlink_status(plots, ec))) {
+      // (and the numbers of each plot: NAME.csv beside NAME.png, plots.json)
+      const auto plotted = [&](const fs::path& p) {
+        const fs::path png = fs::path(p).replace_extension(".png");
+        return (p.extension() == ".csv" && fs::is_regular_file(png, ec)) ||
+               p.filename() == "plots.json";
+      };
+      std::vector<fs::path> gone;  // (collected first: a CSV is known by its PNG)
       for (const auto& entry : fs::directory_iterator(plots))
         if (entry.is_regular_file() &&
-            (entry.path().extension() == ".png" ||
+            (entry.path().extension() == ".png" || plotted(entry.path()) ||
              (entry.path().extension() == ".json" &&
               entry.path().filename().string().rfind("render_", 0) == 0)))
-          remove_if_there(entry.path());
+          gone.push_back(entry.path());
+      for (const fs::path& p : gone) remove_if_there(p);
       fs::remove(plots, ec);  // only if it is empty now
     }
   } else {

@@ -1,7 +1,7 @@
 // sectio command line.
 //   sectio run MODEL [--out DIR] [--quiet]      static solve of a model file
 //   sectio section FILE [--hessian] [--table OUT] one section-section interaction
-//   sectio plot DIR [--out D] [--node B:I] [--render FIELD]  PNG plots of a result folder
+//   sectio plot DIR [--out D] [--node B:I] [--force F] [--render FIELD] ...  PNG plots
 //   sectio generate network [options] [--out FILE]  random fibre network model file
 #include <sys/wait.h>
 #include <unistd.h>
@@ -101,18 +101,39 @@ int run_command_line(int argc, char** argv) {
   sec_cmd->add_flag("--hessian", hessian, "also print the Hessian");
   sec_cmd->add_option("--table", table_out, "build a tabulated law and write it to this file");
 
-  std::string plot_dir, plot_out, plot_node, plot_render;
+  std::string plot_dir, plot_out, plot_node, plot_render, plot_force, plot_against, plot_area,
+      plot_length, plot_dpi;
   CLI::App* plot_cmd = app.add_subcommand(
-      "plot", "PNG plots of a result folder: load-displacement, Newton convergence, energy");
+      "plot",
+      "PNG plots (and CSV numbers) of a result folder: force-displacement, stress-strain, "
+      "energy split, tracked quantities, load-displacement, Newton convergence "
+      "(docs/plots/README.md)");
   plot_cmd->add_option("dir", plot_dir, "result folder of 'sectio run' (result.json, sectio.pvd)")
       ->required();
   plot_cmd->add_option("--out,-o", plot_out, "output folder (default DIR/plots)");
   plot_cmd->add_option("--node", plot_node,
                        "beam:index for the load-displacement curve (default: last node of the "
                        "first beam)");
+  plot_cmd->add_option("--force", plot_force,
+                       "WHAT[:COMPONENT] of the force-displacement plot: grip (supports with "
+                       "prescribed motion, summed; the default if any), clamp (fixed "
+                       "supports), a coupling name, BEAM or BEAM/NODE (NODE: index, start, "
+                       "end); COMPONENT: x, y, z, norm, along (the grip's motion; default "
+                       "for a grip, else norm)");
+  plot_cmd->add_option("--against", plot_against,
+                       "abscissa of the force-displacement plot: displacement (default; a "
+                       "coupling's gap, for a fixed support that of --node), load_factor, time");
+  plot_cmd->add_option("--area", plot_area,
+                       "reference cross-section area A0 of the stress-strain plot (default: "
+                       "the reference bounding box across the grip axis)");
+  plot_cmd->add_option("--length", plot_length,
+                       "reference length L0 of the stress-strain plot (default: grip-clamp "
+                       "distance)");
+  plot_cmd->add_option("--dpi", plot_dpi, "resolution of the PNG plots (default 100: 640 x 480)");
   plot_cmd->add_option("--render", plot_render,
                        "also render the deformed beams as tubes coloured by this field "
-                       "(bending_moment, displacement, ...)");
+                       "(bending_moment, displacement, energy_density, force, ...), with axes, "
+                       "beam names, couplings and supports");
 
   sectio::app::GenerateOptions generate;
   CLI::App* gen_net_cmd = sectio::app::add_generate_command(app, generate);
@@ -137,6 +158,11 @@ int run_command_line(int argc, char** argv) {
     std::vector<std::string> a{plot_dir};
     if (!plot_out.empty()) a.insert(a.end(), {"--out", plot_out});
     if (!plot_node.empty()) a.insert(a.end(), {"--node", plot_node});
+    if (!plot_force.empty()) a.insert(a.end(), {"--force", plot_force});
+    if (!plot_against.empty()) a.insert(a.end(), {"--against", plot_against});
+    if (!plot_area.empty()) a.insert(a.end(), {"--area", plot_area});
+    if (!plot_length.empty()) a.insert(a.end(), {"--length", plot_length});
+    if (!plot_dpi.empty()) a.insert(a.end(), {"--dpi", plot_dpi});
     if (!plot_render.empty()) a.insert(a.end(), {"--render", plot_render});
     return run_plot_command(a);
   }

@@ -97,11 +97,16 @@ def main():
             fail(f"tip displacement off the closed-form roll-up by {worst:.2e} L")
 
         # VTU: section half widths on the curve (circle of radius 0.1)
-        import xml.etree.ElementTree as ET
+        # (VTK's own reader: ASCII, binary and compressed VTU alike)
+        import vtk
+        from vtk.util.numpy_support import vtk_to_numpy
         last = sorted(f for f in os.listdir(run) if f.startswith("sectio_curve_"))[-1]
-        piece = ET.parse(os.path.join(run, last)).getroot().find("./UnstructuredGrid/Piece")
-        arrays = {d.get("Name"): np.array(d.text.split(), float)
-                  for d in piece.findall("./PointData/DataArray")}
+        reader = vtk.vtkXMLUnstructuredGridReader()
+        reader.SetFileName(os.path.join(run, last))
+        reader.Update()
+        pd = reader.GetOutput().GetPointData()
+        arrays = {pd.GetArrayName(i): vtk_to_numpy(pd.GetArray(i)).astype(float)
+                  for i in range(pd.GetNumberOfArrays())}
         for name in ("half_width2", "half_width3"):
             if name not in arrays or np.abs(arrays[name] - 0.1).max() > 1e-9:
                 fail(f"curve {name} should be the radius 0.1")
