@@ -399,7 +399,7 @@ def main(argv=None):
     except ET.ParseError as e:
         fail(f"a VTU file of the result is not valid XML ({e})")
     except (KeyError, IndexError, TypeError, ValueError, AttributeError, OSError,
-            StopIteration) as e:
+            StopIteration, ArithmeticError) as e:
         where = getattr(e, "filename", None) or _CURRENT[0]
         fail(f"{where}: not a readable sectio result ({type(e).__name__}: {e})")
 
@@ -534,12 +534,22 @@ def plot(argv=None):
             "direction": None if direction is None else list(map(float, direction))}
 
         # stress-strain: a grip and a clamp
+        missing = len(steps) - len(rows)
+        if missing:
+            print(f"force_displacement: {missing} of {len(steps)} steps left out: their "
+                  "displacements are not in the VTU series (output.every, vtu: false); "
+                  "--against load_factor has them all")
         moving, fixed = supports(res)
+        a0 = l0 = 0.0
         if moving and fixed and not sel.coupling:
+            a0, l0, axis = stress_strain_reference(res, moving, fixed, args.area, args.length)
+            if not (a0 > 0 and l0 > 0):
+                print(f"stress_strain: skipped: the reference has no extent (A0 = {a0:g}, "
+                      f"L0 = {l0:g}; a planar model?); give --area and --length")
+        if a0 > 0 and l0 > 0:
             gsel = Selection("grip", moving, moving=True)
             gsel.moving_nodes = moving
             grows, gdir = force_displacement(res, series, gsel, "along", "displacement", None)
-            a0, l0, axis = stress_strain_reference(res, moving, fixed, args.area, args.length)
             strain = [r[1] / l0 for r in grows]
             stress = [r[2] / a0 for r in grows]
             fig, ax = plt.subplots(figsize=(6.4, 4.8))
