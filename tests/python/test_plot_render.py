@@ -13,7 +13,10 @@ Checks:
 - the render coloured by bending moment (through `sectio plot --render`) is a valid,
   non-blank 1200 x 900 PNG whose colour range equals min/max |(M2, M3)| of result.json's
   Gauss points (relative 1e-9), and which shows the colour the map gives that value (the
-  roll-up moment is uniform: the tube pixels carry the colour of the middle of the map).
+  roll-up moment is uniform: the tube pixels carry the colour of the middle of the map);
+  its camera looks along z (the roll-up is planar) and its box holds every step, not only
+  the drawn last one (the arc near load factor 0.37 reaches y = 7.25, the last circle 3.18;
+  within 0.02 L of the closed form).
 Rendering is reported as skipped only when there is no display and no xvfb-run.
 """
 import json
@@ -131,6 +134,20 @@ def main():
             frac = float(np.mean((cosine > 0.995) & (norm > 0.2)))
             if frac < 0.002:
                 fail(f"the render shows too little of the moment's colour ({frac:.4f} of pixels)")
+            # the camera: the roll-up stays in the xy plane, so it looks along z (tilted by
+            # 20 degrees), and its box holds every step, not only the drawn last one (the
+            # circle of radius L / pi at load factor 1 reaches y = 2 L / (2 pi) = 3.18): the
+            # arc of angle t = 2 pi lambda and radius R = L / t reaches y = R (1 - cos t)
+            # (t < pi) or 2 R, highest near t = 2.33 (y = 7.25), plus the radius 0.1
+            v = np.array(info["view_direction"])
+            if abs(v[2]) < np.cos(np.radians(21)) or info["out_of_plane"]:
+                fail(f"the roll-up is seen from {v}, not along z")
+            t = [2 * math.pi * s["load_factor"] for s in res["steps"]]
+            y_max = max(L / a * (1 - math.cos(a)) if a < math.pi else 2 * L / a for a in t)
+            y_top = info["bounds"][3]
+            if abs(y_top - (y_max + 0.1)) > 0.02 * L:
+                fail(f"the camera box ends at y = {y_top}, the highest step reaches "
+                     f"{y_max + 0.1:.4f}")
             print(f"render: range [{info['range'][0]:.9g}, {info['range'][1]:.9g}], "
                   f"{frac:.3%} of the picture in the moment's colour")
     dt = time.time() - t0
