@@ -115,7 +115,9 @@ with tempfile.TemporaryDirectory() as tmp:
     check("adhesion: smallest zipped gap", min(gaps), g0, abs_tol=1e-5)
     last = res["steps"][-1]
     interaction = sum(i["energy"] for i in last["interactions"])
-    elastic = last["energy"] - interaction
+    elastic = last["elastic_energy"]
+    check("adhesion: elastic + interaction = energy", elastic + interaction, last["energy"],
+          rel=1e-12)
     if not (elastic > 0 and interaction < 0):
         failures.append(f"adhesion: energy split elastic {elastic}, interaction {interaction}")
     # The values the tutorial quotes.
@@ -181,8 +183,20 @@ with tempfile.TemporaryDirectory() as tmp:
         check("network: energy ratio strain 0.02 / 0.004 (tutorial: 31.7)",
               energies[10] / energies[2], 31.7, abs_tol=0.06)
         sigma = forces[-1] / (Ly * Lz)
-        print(f"network: nominal stress {sigma:.6g} at strain {strains[-1]:.4g}; "
-              f"affine modulus {stiff / (Lx * Ly * Lz):.6g}")
+        check("network: nominal stress at the end (tutorial: 0.0161)", sigma, 0.0161, abs_tol=5e-5)
+        # The plot command of the tutorial gives the same stress-strain curve.
+        plot = re.search(r"^build/sectio plot results/network ([^\n]*)$", tutorial, re.M)
+        if not plot:
+            failures.append("tutorial: no 'build/sectio plot results/network ...' line")
+        else:
+            out = os.path.join(tmp, "network")
+            subprocess.run([sectio, "plot", out, *plot.group(1).split()], check=True,
+                           capture_output=True, timeout=300)
+            rows = [line.split(",") for line in open(os.path.join(out, "plots", "stress_strain.csv"))
+                    if line[0].isdigit()]
+            for (step, eps, sig), want_eps, force in zip(rows, strains[1:], forces[1:]):
+                check(f"network: plotted strain, step {step}", float(eps), want_eps, rel=1e-12)
+                check(f"network: plotted stress, step {step}", float(sig), force / (Ly * Lz), rel=1e-12)
 
 if failures:
     print("\n".join(["FAILED:"] + failures))
