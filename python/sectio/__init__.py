@@ -14,6 +14,10 @@ Example::
     beam.positions                           # (n, 3) numpy array, final nodal positions
     beam.quaternions                         # (n, 4) [w, x, y, z]
     result.energies                          # elastic energy per converged load step
+    result.couplings["link"]["forces"]       # every result object: obj["key"] is obj.key
+
+    states = model.run(keep_states=True)     # also the nodal state of every converged step
+    states.step(3).beams["cantilever"].positions
 
     pair = sectio.evaluate_section("examples/sections/ellipse_rectangle_vdw.yaml")
     pair["pi"], pair["F2"], pair["M2"]
@@ -28,12 +32,53 @@ from . import _yaml
 from ._errors import InputError, ModelError
 from . import _sectio
 
-__all__ = ["InputError", "ModelError", "Model", "Result", "BeamResult", "InteractionResult",
-           "CouplingResult", "load_model", "evaluate_section"]
+__all__ = ["InputError", "ModelError", "Model", "Result", "Record", "BeamResult", "BeamState",
+           "StepState", "InteractionResult", "CouplingResult", "load_model", "evaluate_section"]
 __version__ = "0.1.0"
 
 
-class BeamResult:
+class Record(dict):
+    """A dictionary whose keys are also attributes: ``obj.key is obj["key"]``, with
+    ``keys()``, ``in``, ``items()`` and ``len`` as for any dict. Every object of a
+    :class:`Result` (the result itself, beams, steps, reactions, interactions, couplings,
+    states) is one; attributes that start with "_" are not keys."""
+
+    def __getattr__(self, name):
+        try:
+            return self[name]
+        except KeyError:
+            raise AttributeError(f"{type(self).__name__} has no key {name!r} "
+                                 f"(keys: {', '.join(self)})") from None
+
+    def __setattr__(self, name, value):
+        if name.startswith("_"):
+            object.__setattr__(self, name, value)
+        else:
+            self[name] = value
+
+    def __delattr__(self, name):
+        if name.startswith("_"):
+            object.__delattr__(self, name)
+        else:
+            try:
+                del self[name]
+            except KeyError:
+                raise AttributeError(name) from None
+
+    def __dir__(self):
+        return sorted(set(super().__dir__()) | {k for k in self if isinstance(k, str)})
+
+
+def _records(v):
+    """dicts (from the compiled core) -> Records, recursively through lists."""
+    if isinstance(v, dict):
+        return Record((k, _records(x)) for k, x in v.items())
+    if isinstance(v, list):
+        return [_records(x) for x in v]
+    return v
+
+
+class BeamResult(Record):
     """Final (last converged) state of one beam, as numpy arrays.
 
     Nodes (n = number of nodes of the beam, in beam-local order):
@@ -51,14 +96,38 @@ class BeamResult:
     """
 
     def __init__(self, d):
-        self.__dict__.update(d)
+        super().__init__(_records(d))
 
     def __repr__(self):
         return (f"BeamResult({self.name!r}, {len(self.positions)} nodes, "
                 f"{len(self.gauss_positions)} Gauss points)")
 
 
-class InteractionResult:
+class BeamState(Record):
+    """The nodal state of one beam at one converged step (:attr:`StepState.beams`):
+    name, reference_positions (n, 3), positions (n, 3), displacements (n, 3),
+    triads (n, 3, 3), rotation_vectors (n, 3), quaternions (n, 4), with the conventions of
+    :class:`BeamResult` (the same conversions as result.json and the VTU files)."""
+
+    def __repr__(self):
+        return f"BeamState({self.name!r}, {len(self.positions)} nodes)"
+
+
+class StepState(Record):
+    """The state of the model at one converged step (``model.run(keep_states=True)``).
+
+    step: the step number (as in :attr:`Result.steps` and the VTU series' "step"),
+    load_factor: the step's load factor, beams: dict beam name -> :class:`BeamState`
+    (nodal positions and rotations), reactions: list of {beam, node, force (3,),
+    moment (3,)} at the supports (the step's ``Result.steps[k].reactions``).
+    """
+
+    def __repr__(self):
+        return (f"StepState(step {self.step}, load factor {self.load_factor:g}, "
+                f"beams {list(self.beams)})")
+
+
+class InteractionResult(Record):
     """One SSIP interaction of the model (docs/results.md, "interactions").
 
     Final (last converged) state: name, energy, element_pairs (found by the pair search),
@@ -72,7 +141,7 @@ class InteractionResult:
     def __init__(self, d, steps):
         import numpy as np
 
-        self.__dict__.update(d)
+        super().__init__(_records(d))
         mine = [next((i for i in s["interactions"] if i["name"] == self.name), None)
                 for s in steps]
         self.energies = np.array([np.nan if i is None else i["energy"] for i in mine])
@@ -84,7 +153,7 @@ class InteractionResult:
                 f"{self.section_pairs} section pairs)")
 
 
-class CouplingResult:
+class CouplingResult(Record):
     """One coupling of the model (docs/results.md, "couplings").
 
     Final (last converged) state: name, method ("penalty" or "lagrange"), force (3,) and
@@ -98,7 +167,7 @@ class CouplingResult:
     def __init__(self, d, steps):
         import numpy as np
 
-        self.__dict__.update(d)
+        super().__init__(_records(d))
         mine = [next(c for c in s["couplings"] if c["name"] == self.name) for s in steps
                 if any(c["name"] == self.name for c in s["couplings"])]
 
@@ -113,12 +182,16 @@ class CouplingResult:
         return f"CouplingResult({self.name!r}, {self.method}, force {self.force})"
 
 
-class Result:
+class Result(Record):
     """What a run produced (the contents of result.json, as Python objects).
 
-    Attributes:
+    A :class:`Record`: every entry below is both ``result.key`` and ``result["key"]``, and
+    so on down the tree (``result.couplings["link"].forces``, ``result.steps[0]["reactions"]``).
+
+    Entries:
         status: "converged" or "failed" (Newton failed after its step cut-backs; every
             converged step is kept and the final state is the last converged one).
+        converged: status == "converged".
         message: the solver's message (for a failure it names the worst dofs).
         title: the model's title.
         load_factor: load factor of the final state.
@@ -143,38 +216,66 @@ class Result:
             (final state; per step in steps[k]["reactions"]).
         log: the Newton log text (also printed if run with quiet=False).
         out_dir, pvd_path: where result.json and the ParaView series were written (or None).
+        states: None, or with ``model.run(keep_states=True)`` a list of :class:`StepState`,
+            one per converged step solved by this call (after a restart: the steps after
+            the restart point), in step order; the last one is the final state, exactly.
+            :meth:`step` picks one by its step number.
     """
 
-    def __init__(self, outcome, out_dir):
+    def __init__(self, outcome, out_dir, keep_states=False):
         import numpy as np
 
         self._outcome = outcome
         self.status = outcome.status
+        self.converged = self.status == "converged"
         self.message = outcome.message
         self.title = outcome.title
         self.load_factor = outcome.load_factor
-        self.steps = outcome.steps
+        self.steps = _records(outcome.steps)
         self.load_factors = np.array([s["load_factor"] for s in self.steps], dtype=float)
         self.energies = np.array([s["energy"] for s in self.steps], dtype=float)
         self.interaction_energies = np.array(
             [sum(i["energy"] for i in s["interactions"]) for s in self.steps], dtype=float)
-        self.interactions = {d["name"]: InteractionResult(d, self.steps)
-                             for d in outcome.interactions}
-        self.couplings = {d["name"]: CouplingResult(d, self.steps) for d in outcome.couplings}
+        self.interactions = Record((d["name"], InteractionResult(d, self.steps))
+                                   for d in outcome.interactions)
+        self.couplings = Record((d["name"], CouplingResult(d, self.steps))
+                                for d in outcome.couplings)
         self.iterations = np.array([s["iterations"] for s in self.steps], dtype=int)
         self.seconds = np.array([s["seconds"] for s in self.steps], dtype=float)
         self.residual_norms = [s["residual_norms"] for s in self.steps]
         self.increment_norms = [s["increment_norms"] for s in self.steps]
-        self.beams = {b["name"]: BeamResult(b) for b in outcome.beams}
-        self.reactions = outcome.reactions
+        self.beams = Record((b["name"], BeamResult(b)) for b in outcome.beams)
+        self.reactions = _records(outcome.reactions)
         self.log = outcome.log
         self.out_dir = out_dir
         self.pvd_path = outcome.pvd_path or None
+        self.states = self._states(outcome.states) if keep_states else None
 
-    @property
-    def converged(self):
-        """True if every load step converged (status == "converged")."""
-        return self.status == "converged"
+    def _states(self, states):
+        # The kept states are those of the last len(states) converged steps (the earlier
+        # ones of a restarted run were solved by the run that wrote the restart point).
+        steps = self.steps[len(self.steps) - len(states):]
+        out = []
+        for s, rec in zip(states, steps):
+            if s["step"] != rec["step"]:  # the core keeps one state per converged step
+                raise RuntimeError(f"state of step {s['step']} beside step {rec['step']}")
+            out.append(StepState(step=s["step"], load_factor=rec["load_factor"],
+                                 beams=Record((b["name"], BeamState(_records(b)))
+                                              for b in s["beams"]),
+                                 reactions=rec["reactions"]))
+        return out
+
+    def step(self, k):
+        """The :class:`StepState` of converged step number ``k`` (``model.run(keep_states=True)``
+        only); ``k = -1`` is the last one."""
+        if self.states is None:
+            raise ValueError("no per-step states: run the model with run(keep_states=True)")
+        if k == -1 and self.states:
+            return self.states[-1]
+        for s in self.states:
+            if s.step == k:
+                return s
+        raise KeyError(f"no state of step {k} (steps {[s.step for s in self.states]})")
 
     def to_json(self):
         """The result.json document (as written by ``sectio run``) as a dict."""
@@ -205,8 +306,15 @@ class Model:
         by the same reader as a file, so errors are identical; :class:`InputError`'s
         ``line`` refers to that text, which the error carries as ``err.text``.
         numpy arrays are accepted wherever a list is.
+
+        A number given as a string (``"1.0e5"``: what PyYAML's ``yaml.safe_load``, a YAML 1.1
+        reader, makes of ``1.0e5`` and ``1e5``) is refused like any string where a number
+        belongs, and the message names the YAML 1.1 trap and how to avoid it.
         """
-        return cls.from_text(_yaml.dump(d), name)
+        try:
+            return cls.from_text(_yaml.dump(d), name)
+        except InputError as e:
+            raise _explained(e, d) from None
 
     @classmethod
     def from_text(cls, text, name="<text>"):
@@ -226,7 +334,7 @@ class Model:
     def beam_names(self):
         return list(self._definition.beam_names)
 
-    def run(self, out_dir=None, quiet=True, restart=False):
+    def run(self, out_dir=None, quiet=True, restart=False, keep_states=False):
         """Solves the model (load stepping with Newton-Raphson) and returns a :class:`Result`.
 
         out_dir: if given, result.json and the ParaView series (if the model's output.vtu)
@@ -237,6 +345,9 @@ class Model:
         restart: continue from the last restart point in out_dir (written by an interrupted
             or failed run of the same model text, from Python or ``sectio run``), as
             ``sectio run --restart`` does.
+        keep_states: also keep the nodal state (positions, rotations) of every converged
+            step, with its support reactions: Result.states, Result.step(k). Off by
+            default: it holds 25 numbers per node and step.
 
         The output folder is claimed as ``sectio run`` claims it: locked while the run
         goes on (a second run into it raises OSError at once, naming the first), and never
@@ -249,15 +360,28 @@ class Model:
         if restart and out_dir is None:
             raise ValueError("restart=True needs the out_dir of the run to continue")
         outcome = _sectio.run(self._definition, "" if out_dir is None else _os.fspath(out_dir),
-                              quiet, self._source, self.path or "", bool(restart))
+                              quiet, self._source, self.path or "", bool(restart),
+                              bool(keep_states))
         if outcome.status_code == 2:
             raise ModelError(outcome.error)
         if outcome.status_code == 4:
             raise OSError(outcome.error)
-        return Result(outcome, None if out_dir is None else _os.fspath(out_dir))
+        return Result(outcome, None if out_dir is None else _os.fspath(out_dir),
+                      keep_states=bool(keep_states))
 
     def __repr__(self):
         return f"Model({self.title!r}, beams {self.beam_names})"
+
+
+def _explained(e, d):
+    """InputError `e` raised for the dictionary `d`, with the YAML 1.1 trap explained if the
+    refused value is a number given as a string."""
+    hint = _yaml.string_number_hint(d, e.key)
+    if hint is None:
+        return e
+    out = InputError(f"{e}\n  {hint}", e.file, e.line, e.column, e.key, f"{e.message}; {hint}")
+    out.text = getattr(e, "text", None)
+    return out
 
 
 def load_model(path):
@@ -307,7 +431,10 @@ def evaluate_section(source, hessian=False, table=None, name="<dict>"):
     """
     table = "" if table is None else _os.fspath(table)
     if isinstance(source, dict):
-        text = _sectio.evaluate_section_text(_yaml.dump(source), name, hessian, table)
+        try:
+            text = _sectio.evaluate_section_text(_yaml.dump(source), name, hessian, table)
+        except InputError as e:
+            raise _explained(e, source) from None
     else:
         text = _sectio.evaluate_section_file(_os.fspath(source), hessian, table)
     return {k: _section_value(k, v) for k, v in _json.loads(text).items()}

@@ -96,3 +96,34 @@ def dump(d):
     lines = []
     _emit(d, 0, lines)
     return "\n".join(lines) + "\n"
+
+
+# A number that PyYAML (YAML 1.1) hands over as a string: 1.0e5, 1e5, 1e+5 (YAML 1.1 floats
+# need a dot in the mantissa and a sign in the exponent; yaml-cpp and YAML 1.2 read them).
+_NUMBER = re.compile(r"^[-+]?(\d[\d_]*\.?\d*|\.\d+)([eE][-+]?\d+)?$")
+_PATH_PART = re.compile(r"([^.\[\]]+)|\[(\d+)\]")
+
+
+def value_at(d, key_path):
+    """The value at a key path of the reader's messages (``beams[0].stiffness.EA``) in the
+    dictionary `d`, or None if the path does not lead anywhere."""
+    v = _normalize(d)
+    for m in _PATH_PART.finditer(key_path or ""):
+        try:
+            v = v[m.group(1)] if m.group(1) is not None else v[int(m.group(2))]
+        except (KeyError, IndexError, TypeError):
+            return None
+    return v
+
+
+def string_number_hint(d, key_path):
+    """If the reader refused the value at `key_path` and it is a number given as a string
+    (the YAML 1.1 trap of PyYAML output), the explanation to add to the message."""
+    v = value_at(d, key_path)
+    if not isinstance(v, str) or not _NUMBER.match(v.strip()):
+        return None
+    return (f"the dictionary holds the string {v!r} at {key_path}, not a number (the YAML 1.1 "
+            f"trap): PyYAML's yaml.safe_load follows YAML 1.1, which reads numbers like 1.0e5 and 1e5 (no "
+            f"dot in the mantissa or no sign in the exponent) as strings. Write 1.0e+5 in "
+            f"the file, read the file with sectio.load_model(path) (a YAML 1.2 reader), or "
+            f"give the value as a number (float({v!r})).")

@@ -139,10 +139,11 @@ struct PyOutcome {
   std::string log;
 };
 
-py::dict beam_dict(const model::BeamSnapshot& b) {
+// The nodal part of a beam's state: positions, displacements, triads, rotations.
+py::dict node_dict(const model::BeamSnapshot& b) {
   py::dict d;
   d["name"] = b.name;
-  std::vector<Eigen::Vector3d> X(b.x.size()), u(b.x.size()), psi, gx, F, M, f, m, G, O;
+  std::vector<Eigen::Vector3d> X(b.x.size()), u(b.x.size()), psi;
   std::vector<Eigen::Vector4d> q;
   for (std::size_t i = 0; i < b.x.size(); ++i) {
     X[i] = i < b.X.size() ? b.X[i] : b.x[i];
@@ -153,6 +154,18 @@ py::dict beam_dict(const model::BeamSnapshot& b) {
     psi.push_back(so3::log(R));
     q.push_back(so3::quaternion_from_matrix(R));
   }
+  d["reference_positions"] = rows(X);
+  d["positions"] = rows(b.x);
+  d["displacements"] = rows(u);
+  d["triads"] = mats(b.R);
+  d["rotation_vectors"] = rows(psi);
+  d["quaternions"] = rows4(q);
+  return d;
+}
+
+py::dict beam_dict(const model::BeamSnapshot& b) {
+  py::dict d = node_dict(b);
+  std::vector<Eigen::Vector3d> gx, F, M, f, m, G, O;
   std::vector<double> xi, w;
   std::vector<Eigen::Matrix3d> gtriad;
   for (const auto& g : b.gauss) {
@@ -167,12 +180,6 @@ py::dict beam_dict(const model::BeamSnapshot& b) {
     w.push_back(g.weight);
     gtriad.push_back(g.triad);
   }
-  d["reference_positions"] = rows(X);
-  d["positions"] = rows(b.x);
-  d["displacements"] = rows(u);
-  d["triads"] = mats(b.R);
-  d["rotation_vectors"] = rows(psi);
-  d["quaternions"] = rows4(q);
   d["elements"] = b.elements;
   d["gauss_element"] = py::array_t<int>(static_cast<py::ssize_t>(b.gauss_element.size()),
                                         b.gauss_element.data());
@@ -315,17 +322,30 @@ PYBIND11_MODULE(_sectio, m) {
       .def_property_readonly(
           "couplings",
           [](const PyOutcome& p) { return list_of(p.o.result.couplings, coupling_record_dict); })
+      .def_property_readonly("states",
+                             [](const PyOutcome& p) {
+                               py::list l;
+                               for (const app::StepState& s : p.o.states) {
+                                 py::dict d;
+                                 d["step"] = s.step;
+                                 d["beams"] = list_of(s.beams, node_dict);
+                                 l.append(d);
+                               }
+                               return l;
+                             })
       .def("to_json", [](const PyOutcome& p) { return io::result_to_json(p.o.result).dump(); },
            "result.json's document as JSON text.");
 
   m.def("run",
         [](const model::ModelDefinition& def, const std::string& out_dir, bool quiet,
-           const std::string& model_text, const std::string& model_file, bool restart) {
+           const std::string& model_text, const std::string& model_file, bool restart,
+           bool keep_states) {
           auto p = std::make_unique<PyOutcome>();
           // As `sectio run`: the output folder claimed (locked, inputs never replaced) and
           // the model's fingerprint in every restart block, so --restart can continue it.
           app::RunControl control;
           control.restart = restart;
+          control.keep_states = keep_states;
           control.model_hash = app::model_fingerprint(model_text);
           app::OutputClaim claim;
           if (!out_dir.empty()) {
@@ -353,8 +373,10 @@ PYBIND11_MODULE(_sectio, m) {
         },
         py::arg("definition"), py::arg("out_dir") = "", py::arg("quiet") = true,
         py::arg("model_text") = "", py::arg("model_file") = "", py::arg("restart") = false,
+        py::arg("keep_states") = false,
         "Runs app::run_model_definition; writes result.json and VTU into out_dir if given "
-        "(claimed as `sectio run` claims it), continues from its restart point if restart.");
+        "(claimed as `sectio run` claims it), continues from its restart point if restart, "
+        "keeps the nodal state of every converged step (RunOutcome.states) if keep_states.");
 
   m.def("evaluate_section_file",
         [](const std::string& path, bool hessian, const std::string& table) {

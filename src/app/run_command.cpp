@@ -205,6 +205,17 @@ RunOutcome run_model_definition(const model::ModelDefinition& def, const std::st
     return 0;
   };
   auto on_step = [&](const model::StepRecord& rec, const model::NodalState& state, double lf) {
+    if (control.keep_states) {
+      StepState kept{rec.step, fe->snapshot(state, 1)};
+      for (model::BeamSnapshot& b : kept.beams) {  // nodes only (memory)
+        b.elements = {};
+        b.gauss = {};
+        b.gauss_element = {};
+        b.curve = {};
+        b.curve_triads = {};
+      }
+      outcome.states.push_back(std::move(kept));
+    }
     // Dynamic runs: progress and the series go by time (the .pvd timestep is t).
     double progress_value = rec.dynamics ? rec.dynamics->time / def.dynamics->end_time : lf;
     if (rec.dynamics) lf = rec.dynamics->time;

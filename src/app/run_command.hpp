@@ -38,6 +38,14 @@ struct RunControl {
   bool restart = false;      // continue from out_dir/result.json (its "restart" block)
   int stop_after_steps = 0;  // stop after converged step N (0 = off)
   std::string model_hash;    // fingerprint of the model file text, checked on restart
+  bool keep_states = false;  // RunOutcome::states (Python's Model.run(keep_states=True))
+};
+
+// The nodal state of one converged step (RunControl::keep_states): per beam in model order,
+// BeamSnapshot's X, x and R only (no Gauss points, no curve: memory).
+struct StepState {
+  int step = 0;
+  std::vector<model::BeamSnapshot> beams;
 };
 
 struct RunOutcome {
@@ -47,6 +55,7 @@ struct RunOutcome {
   model::NodalState state;    // last converged nodal state
   double load_factor = 0;
   std::string pvd_path;       // empty if no VTU was written
+  std::vector<StepState> states;  // per converged step solved by this call, if keep_states
 };
 
 // FNV-1a fingerprint of a model file's text: the `model_hash` of restart blocks, checked by
