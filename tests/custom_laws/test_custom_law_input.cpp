@@ -260,6 +260,24 @@ TEST(CustomLawInput, SectionFileFormulaLawIsLocatedAndEvaluated) {
       "{type: formula, formula: \"4*eps*((sigma/x)^12 - (sigma/x)^6)\", parameters: {eps: 0.5, "
       "sigma: 0.1}, x_reg: 0.05}");
   EXPECT_NEAR(formula, builtin, 1e-12 * std::abs(builtin));
+  // sectio section --table: the SSIP table of the formula law is the built-in law's
+  const fs::path dir = fs::temp_directory_path() / ("sectio_ftable_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const auto table_pi = [&](const std::string& law, const std::string& name) {
+    const std::string out = (dir / name).string();
+    const auto j = sectio::app::evaluate_section_text(
+        head + "law: " + law + "\n" + "R21: [0.1, 0.9, 0.2]\nresolution: 2\n", "s.yaml", false, out);
+    EXPECT_TRUE(fs::exists(out));
+    return j["table"]["pi"].get<double>();
+  };
+  const double tb = table_pi("{type: lennard_jones, epsilon: 0.5, sigma: 0.1}", "b.json");
+  const double tf = table_pi(
+      "{type: formula, formula: \"4*eps*((sigma/x)^12 - (sigma/x)^6)\", parameters: {eps: 0.5, "
+      "sigma: 0.1}}",
+      "f.json");
+  EXPECT_NEAR(tf, tb, 1e-12 * std::abs(tb));
+  EXPECT_NE(tb, 0.0);
+  fs::remove_all(dir);
   const double spline = pi(
       "{type: spline, samples: [[0.05, 3], [0.1, 0], [0.2, -0.1], [0.5, -0.01], [1.0, 0]], "
       "x_reg: 0.05}");
