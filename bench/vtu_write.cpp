@@ -8,8 +8,11 @@
 // DIR/<encoding>/ (default DIR: a fresh folder below the system's temporary folder), steps
 // 1..R as a run writes them: encoding, the atomic write of every file (temporary, write,
 // fsync, rename) and the rewritten .pvd. Encodings: ascii, raw, zlib at levels 1, 6, 9.
-// Prints one JSON line per encoding: bytes of one step's .vtu files, and the median,
-// minimum and maximum wall-clock milliseconds of write_step.
+// Prints one JSON line per encoding: bytes of one step's .vtu files, the median, minimum and
+// maximum wall-clock milliseconds of write_step, and the median CPU milliseconds of the
+// writing thread (CLOCK_THREAD_CPUTIME_ID: encoding and system calls, not the wait for the
+// disk; less disturbed by other processes on a loaded machine).
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -79,25 +82,33 @@ int main(int argc, char** argv) {
     w.set_format(c.format);
     if (c.level > 0) w.set_zlib_level(c.level);
     w.set_write_surface(surface);
-    std::vector<double> ms;
+    std::vector<double> ms, cpu;
+    auto thread_ms = [] {
+      timespec t;
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+      return 1e3 * t.tv_sec + 1e-6 * t.tv_nsec;
+    };
     std::uintmax_t bytes = 0;
     for (int k = 1; k <= repeats; ++k) {
       const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = thread_ms();
       w.write_step(k, 1.0, r.final_state, r.interactions, r.couplings);
+      cpu.push_back(thread_ms() - c0);
       ms.push_back(
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       bytes = 0;
       for (const std::string& f : w.last_files()) bytes += fs::file_size(f);
       if (!w.last_surface_file().empty()) bytes += fs::file_size(w.last_surface_file());
     }
-    std::sort(ms.begin(), ms.end());
-    const double median =
-        repeats % 2 ? ms[repeats / 2] : 0.5 * (ms[repeats / 2 - 1] + ms[repeats / 2]);
+    auto median = [&](std::vector<double>& v) {
+      std::sort(v.begin(), v.end());
+      return repeats % 2 ? v[repeats / 2] : 0.5 * (v[repeats / 2 - 1] + v[repeats / 2]);
+    };
     std::cout << nlohmann::json{{"model", model_file}, {"encoding", c.name},
                                 {"files_per_step", w.last_files().size() + (surface ? 1 : 0)},
                                 {"bytes_per_step", bytes}, {"repeats", repeats},
-                                {"ms_median", median}, {"ms_min", ms.front()},
-                                {"ms_max", ms.back()}}
+                                {"ms_median", median(ms)}, {"ms_min", ms.front()},
+                                {"ms_max", ms.back()}, {"cpu_ms_median", median(cpu)}}
                      .dump()
               << std::endl;
   }

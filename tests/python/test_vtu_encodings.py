@@ -3,9 +3,10 @@
 
 Usage (ctest): /usr/bin/python3 test_vtu_encodings.py <sectio binary> <source dir>
 
-Runs examples/crosslinked_network/network.yaml (19 fibres, an interaction, couplings) for 2
-load steps with the section surface on, once per encoding (OMP_NUM_THREADS=1: the three
-solves are the same to the bit), then for every .vtu file of every step and part:
+Runs examples/crosslinked_network/network.yaml (31 fibres, an interaction, 42 couplings) for 2
+load steps and examples/short_range_limit (its self interaction's part is an empty piece) for
+1, with the section surface on, once per encoding (OMP_NUM_THREADS=1: the three solves are the
+same to the bit), then for every .vtu file of every step and part:
 - VTK's own reader (vtkXMLUnstructuredGridReader, as ParaView reads them) loads it without
   an error or warning;
 - points, connectivity, offsets, cell types, every point, cell and field array of the raw and
@@ -97,7 +98,7 @@ def main():
         if said.strip():
             fail(f"VTK's reader on {path}:\n{said}")
         g = r.GetOutput()
-        if g is None or g.GetNumberOfPoints() == 0:
+        if g is None or g.GetPoints() is None:
             fail(f"VTK read no points from {path}")
         cells = g.GetCells()
         arrays = {"Points": vtk_to_numpy(g.GetPoints().GetData()),
@@ -115,32 +116,35 @@ def main():
                 and np.array_equal(np.ascontiguousarray(a).view(np.uint8),
                                    np.ascontiguousarray(b).view(np.uint8)))
 
-    with tempfile.TemporaryDirectory(prefix="sectio_vtu_enc_") as tmp:
+    def check_model(name, model, steps, want, tmp):
+        """Runs `model` once per encoding into tmp/<encoding> and compares every .vtu file:
+        (arrays compared, largest array in bytes, empty pieces, {encoding: bytes})."""
         out = {}
         for enc in ("ascii", "raw", "zlib"):
             out[enc] = os.path.join(tmp, enc)
             run = subprocess.run([sectio, "run", model, "--out", out[enc], "-q",
-                                  "--set", "solver.load_steps=2", "--set", "output.surface=true",
+                                  "--set", f"solver.load_steps={steps}",
+                                  "--set", "output.surface=true",
                                   "--set", f"output.vtu_format={enc}"],
                                  capture_output=True, text=True, timeout=600, env=env)
             if run.returncode != 0:
                 fail(f"sectio run ({enc}) exited with {run.returncode}\n{run.stdout}\n{run.stderr}")
         files = sorted(f for f in os.listdir(out["ascii"]) if f.endswith(".vtu"))
         parts = {re.sub(r"_\d+\.vtu$", "", f) for f in files}
-        want = {"sectio_" + p for p in ("curve", "nodes", "gauss", "interaction", "couplings",
-                                        "surface")}
+        want = {"sectio_" + p for p in want}
         if parts != want:
-            fail(f"parts {sorted(parts)}, expected {sorted(want)}")
-        if len(files) != 2 * len(want):
-            fail(f"{len(files)} .vtu files for 2 steps and {len(want)} parts")
+            fail(f"{name}: parts {sorted(parts)}, expected {sorted(want)}")
+        if len(files) != steps * len(want):
+            fail(f"{name}: {len(files)} .vtu files for {steps} steps and {len(want)} parts")
         for enc in ("raw", "zlib"):
             if sorted(f for f in os.listdir(out[enc]) if f.endswith(".vtu")) != files:
                 fail(f"the {enc} run wrote other files than the ascii run")
 
-        compared, largest = 0, 0
+        compared, largest, empty = 0, 0, 0
         size = {enc: 0 for enc in out}
         for f in files:
             text = read(os.path.join(out["ascii"], f))
+            empty += len(text["Points"]) == 0
             size["ascii"] += os.path.getsize(os.path.join(out["ascii"], f))
             for enc in ("raw", "zlib"):
                 path = os.path.join(out[enc], f)
@@ -160,32 +164,54 @@ def main():
                 binary = read(path)
                 if binary.keys() != text.keys():
                     fail(f"{path}: arrays {sorted(binary.keys() ^ text.keys())} differ from ascii")
-                for name, a in text.items():
-                    if not same(a, binary[name]):
-                        fail(f"{path}: '{name}' differs from the ascii file "
-                             f"({a.dtype}{a.shape} vs {binary[name].dtype}{binary[name].shape})")
+                for key, a in text.items():
+                    if not same(a, binary[key]):
+                        fail(f"{path}: '{key}' differs from the ascii file "
+                             f"({a.dtype}{a.shape} vs {binary[key].dtype}{binary[key].shape})")
                     largest = max(largest, a.nbytes)
                     compared += 1
                 mine = own_reader(path, np)
-                for name, a in mine.items():
+                for key, a in mine.items():
                     # (VTK's cell array holds the offsets with a leading 0)
-                    b = text[name][1:] if name == "offsets" else text.get(name)
+                    b = text[key][1:] if key == "offsets" else text.get(key)
                     if b is None or not same(a, b):
-                        fail(f"{path}: the own reader's '{name}' differs from VTK's")
+                        fail(f"{path}: the own reader's '{key}' differs from VTK's")
                     compared += 1
                 if len(mine) != len(text) - 2:  # all but the field data (ASCII inline)
                     fail(f"{path}: the own reader found {len(mine)} arrays, VTK {len(text)}")
+        return len(files), compared, largest, empty, size
+
+    with tempfile.TemporaryDirectory(prefix="sectio_vtu_enc_") as tmp:
+        # short_range_limit: a self interaction within a range has no integration points, so
+        # its interaction part is an empty piece (zero-length arrays).
+        srl = os.path.join(tmp, "short_range_limit.yaml")
+        with open(os.path.join(source, "examples", "short_range_limit",
+                               "short_range_limit.yaml")) as f:
+            open(srl, "w").write(f.read() + "output: {vtu: true}\n")
+        cases = [("network", model, 2, ("curve", "nodes", "gauss", "interaction", "couplings",
+                                         "surface")),
+                 ("short_range_limit", srl, 1, ("curve", "nodes", "gauss", "interaction",
+                                                 "surface"))]
+        files, compared, largest, empty = 0, 0, 0, 0
+        size = {enc: 0 for enc in ("ascii", "raw", "zlib")}
+        for name, path, steps, want in cases:
+            n = check_model(name, path, steps, want, os.path.join(tmp, name))
+            files, compared, largest = files + n[0], compared + n[1], max(largest, n[2])
+            empty += n[3]
+            for enc in size:
+                size[enc] += n[4][enc]
+        if empty != 1:
+            fail(f"{empty} empty pieces, expected 1 (short_range_limit's interaction part)")
         if not size["raw"] < 0.5 * size["ascii"] or not size["zlib"] < size["raw"]:
             fail(f"sizes ascii {size['ascii']}, raw {size['raw']}, zlib {size['zlib']} bytes")
-
         bad = subprocess.run([sectio, "run", model, "--out", os.path.join(tmp, "bad"),
                               "--set", "output.vtu_format=binary"],
                              capture_output=True, text=True, timeout=120, env=env)
         if bad.returncode != 2 or "output.vtu_format: unknown value 'binary'" not in bad.stderr \
                 or "expected one of zlib, raw, ascii" not in bad.stderr:
             fail(f"vtu_format binary: exit {bad.returncode}\n{bad.stderr}")
-        print(f"OK: {len(files)} files x 2 binary encodings, {compared} arrays bit for bit "
-              f"(largest {largest} bytes); sizes ascii {size['ascii']}, raw {size['raw']} "
+        print(f"OK: {files} files x 2 binary encodings, {compared} arrays bit for bit "
+              f"(largest {largest} bytes, {empty} empty piece); sizes ascii {size['ascii']}, raw {size['raw']} "
               f"({size['raw'] / size['ascii']:.3f}), zlib {size['zlib']} "
               f"({size['zlib'] / size['ascii']:.3f}) bytes")
     return 0
