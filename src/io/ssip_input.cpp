@@ -296,7 +296,11 @@ void read_samples_file(const NodeReader& r, const std::string& path, std::vector
 }
 
 potential::PotentialTerm read_spline(const NodeReader& r, const std::string& base_folder) {
-  r.only({"type", "samples", "file", "x_reg"});
+  r.only({"type", "samples", "file", "smoothing", "x_reg"});
+  const double smoothing = r.number("smoothing", 0.0);
+  if (!(smoothing >= 0))
+    r.fail("smoothing", "must be >= 0 (0: the spline interpolates the samples; > 0: the weight "
+                        "of integral Phi''^2 dx against the squared misfit at the samples)");
   std::vector<double> x, phi;
   std::vector<int> lines;
   std::string path;
@@ -325,7 +329,7 @@ potential::PotentialTerm read_spline(const NodeReader& r, const std::string& bas
   potential::PotentialTerm t;
   t.kind = potential::PotentialTerm::Kind::Table;
   try {
-    t.custom = std::make_shared<potential::SampledPotential>(x, phi);
+    t.custom = std::make_shared<potential::SampledPotential>(x, phi, smoothing);
   } catch (const potential::SampleError& e) {
     const int i = e.sample();
     if (path.empty()) {

@@ -8,8 +8,9 @@
 
 namespace sectio::potential {
 
-SampledPotential::SampledPotential(std::vector<double> x, std::vector<double> phi)
-    : x_(std::move(x)), y_(std::move(phi)) {
+SampledPotential::SampledPotential(std::vector<double> x, std::vector<double> phi,
+                                   double smoothing)
+    : x_(std::move(x)), y_(std::move(phi)), smoothing_(smoothing) {
   const std::size_t n = x_.size();
   if (y_.size() != n) throw SampleError("as many x as Phi values are needed", -1);
   if (n < kMinSamples)
@@ -48,33 +49,70 @@ SampledPotential::SampledPotential(std::vector<double> x, std::vector<double> ph
     throw SampleError(m.str(), int(n - 1));
   }
 
-  // Second derivatives M_i: continuity of Phi' at the interior samples, and not-a-knot
-  // (Phi''' continuous) at samples 1 and n-2.
   std::vector<double> h(n - 1);
   for (std::size_t i = 0; i + 1 < n; ++i) h[i] = x_[i + 1] - x_[i];
-  std::vector<Eigen::Triplet<double>> t;
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(Eigen::Index(n));
-  t.emplace_back(0, 0, h[1]);
-  t.emplace_back(0, 1, -(h[0] + h[1]));
-  t.emplace_back(0, 2, h[0]);
-  for (std::size_t i = 1; i + 1 < n; ++i) {
-    t.emplace_back(int(i), int(i - 1), h[i - 1]);
-    t.emplace_back(int(i), int(i), 2.0 * (h[i - 1] + h[i]));
-    t.emplace_back(int(i), int(i + 1), h[i]);
-    rhs(Eigen::Index(i)) = 6.0 * ((y_[i + 1] - y_[i]) / h[i] - (y_[i] - y_[i - 1]) / h[i - 1]);
-  }
-  const std::size_t L = n - 1;
-  t.emplace_back(int(L), int(L - 2), h[L - 1]);
-  t.emplace_back(int(L), int(L - 1), -(h[L - 2] + h[L - 1]));
-  t.emplace_back(int(L), int(L), h[L - 2]);
   const Eigen::Index size = Eigen::Index(n);
-  Eigen::SparseMatrix<double> A(size, size);
-  A.setFromTriplets(t.begin(), t.end());
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
-  lu.compute(A);
-  if (lu.info() != Eigen::Success) throw SampleError("the spline system is singular", -1);
-  const Eigen::VectorXd M = lu.solve(rhs);
-  if (!M.allFinite()) throw SampleError("the spline through the samples is not finite", -1);
+  Eigen::VectorXd M = Eigen::VectorXd::Zero(size);  // Phi'' at the samples
+  if (!(smoothing >= 0) || !std::isfinite(smoothing))
+    throw SampleError("smoothing must be a finite number >= 0", -1);
+  if (smoothing == 0) {
+    // Interpolation: continuity of Phi' at the interior samples, and not-a-knot (Phi'''
+    // continuous) at samples 1 and n-2.
+    std::vector<Eigen::Triplet<double>> t;
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(size);
+    t.emplace_back(0, 0, h[1]);
+    t.emplace_back(0, 1, -(h[0] + h[1]));
+    t.emplace_back(0, 2, h[0]);
+    for (std::size_t i = 1; i + 1 < n; ++i) {
+      t.emplace_back(int(i), int(i - 1), h[i - 1]);
+      t.emplace_back(int(i), int(i), 2.0 * (h[i - 1] + h[i]));
+      t.emplace_back(int(i), int(i + 1), h[i]);
+      rhs(Eigen::Index(i)) = 6.0 * ((y_[i + 1] - y_[i]) / h[i] - (y_[i] - y_[i - 1]) / h[i - 1]);
+    }
+    const std::size_t L = n - 1;
+    t.emplace_back(int(L), int(L - 2), h[L - 1]);
+    t.emplace_back(int(L), int(L - 1), -(h[L - 2] + h[L - 1]));
+    t.emplace_back(int(L), int(L), h[L - 2]);
+    Eigen::SparseMatrix<double> A(size, size);
+    A.setFromTriplets(t.begin(), t.end());
+    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+    lu.compute(A);
+    if (lu.info() != Eigen::Success) throw SampleError("the spline system is singular", -1);
+    M = lu.solve(rhs);
+  } else {
+    // Smoothing (Reinsch): the natural cubic spline S minimizing
+    //   sum_i (Phi_i - S(x_i))^2 + smoothing * integral S''^2 dx,
+    // from (R + a Q^T Q) gamma = Q^T y, S(x_i) = y - a Q gamma, gamma = S'' at the interior
+    // samples (Green & Silverman, Nonparametric Regression and GLMs, 1994, section 2.3).
+    const Eigen::Index m = size - 2;
+    std::vector<Eigen::Triplet<double>> q, r;
+    for (Eigen::Index k = 0; k < m; ++k) {  // interior sample k + 1
+      const double h0 = h[std::size_t(k)], h1 = h[std::size_t(k) + 1];
+      q.emplace_back(k, k, 1.0 / h0);
+      q.emplace_back(k + 1, k, -1.0 / h0 - 1.0 / h1);
+      q.emplace_back(k + 2, k, 1.0 / h1);
+      r.emplace_back(k, k, (h0 + h1) / 3.0);
+      if (k + 1 < m) {
+        r.emplace_back(k, k + 1, h1 / 6.0);
+        r.emplace_back(k + 1, k, h1 / 6.0);
+      }
+    }
+    Eigen::SparseMatrix<double> Q(size, m), R(m, m);
+    Q.setFromTriplets(q.begin(), q.end());
+    R.setFromTriplets(r.begin(), r.end());
+    const Eigen::Map<const Eigen::VectorXd> y(y_.data(), size);
+    const Eigen::SparseMatrix<double> QtQ = Q.transpose() * Q;
+    const Eigen::SparseMatrix<double> A = R + smoothing * QtQ;
+    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+    lu.compute(A);
+    if (lu.info() != Eigen::Success) throw SampleError("the smoothing system is singular", -1);
+    const Eigen::VectorXd gamma = lu.solve(Eigen::VectorXd(Q.transpose() * y));
+    const Eigen::VectorXd fit = y - smoothing * (Q * gamma);
+    M.segment(1, m) = gamma;
+    for (std::size_t i = 0; i < n; ++i) y_[i] = fit(Eigen::Index(i));
+  }
+  if (!M.allFinite() || !std::all_of(y_.begin(), y_.end(), [](double v) { return std::isfinite(v); }))
+    throw SampleError("the spline through the samples is not finite", -1);
 
   b_.resize(n - 1);
   c_.resize(n - 1);
@@ -119,7 +157,9 @@ void SampledPotential::evaluate(double x, double& phi, double& d1, double& d2) c
 
 std::string SampledPotential::describe() const {
   std::ostringstream os;
-  os << "table(" << x_.size() << " samples, x in [" << x_.front() << ", " << x_.back() << "])";
+  os << "spline(" << x_.size() << " samples, x in [" << x_.front() << ", " << x_.back() << "]";
+  if (smoothing_ > 0) os << ", smoothing " << smoothing_;
+  os << ")";
   return os.str();
 }
 

@@ -29,7 +29,11 @@ class SampledPotential final : public CustomPotential {
   // Throws std::invalid_argument (with the index of the offending sample in the message and
   // in bad_sample()): fewer than 4 or more than kMaxSamples samples, x not > 0 or not strictly
   // increasing, a value not finite, a tail that does not decay.
-  SampledPotential(std::vector<double> x, std::vector<double> phi);
+  // smoothing > 0: instead of interpolating, the natural cubic spline S that minimizes
+  //   sum_i (Phi_i - S(x_i))^2 + smoothing * integral S''(x)^2 dx
+  // (Reinsch's smoothing spline, for noisy samples; smoothing has the units of x^3; still
+  // C2, with S'' = 0 at the first and last samples).
+  SampledPotential(std::vector<double> x, std::vector<double> phi, double smoothing = 0.0);
 
   void evaluate(double x, double& phi, double& d1, double& d2) const override;
   double domain_start() const override { return x_.front(); }
@@ -37,12 +41,14 @@ class SampledPotential final : public CustomPotential {
 
   std::size_t size() const { return x_.size(); }
   const std::vector<double>& x() const { return x_; }
-  const std::vector<double>& phi() const { return y_; }
+  const std::vector<double>& phi() const { return y_; }  // the spline's values there
+  double smoothing() const { return smoothing_; }
 
  private:
   std::vector<double> x_, y_;
   // Per interval i: Phi = a + b u + c u^2 + d u^3, u = x - x_i (a = y_i).
   std::vector<double> b_, c_, d_;
+  double smoothing_ = 0;
   double inverse_spacing_ = 0;  // equal spacing: the interval by division, else by bisection
 };
 

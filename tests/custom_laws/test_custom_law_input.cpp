@@ -202,8 +202,12 @@ TEST(CustomLawInput, EverySplineKeyIsChecked) {
        "0.1 on: give x_reg >= 0.1"},
       {"{type: spline, samples: " + good + ", x_reg: 0.05}",
        "interactions[0].potential.x_reg: a spline law is defined from its first sample"},
-      {"{type: spline, samples: " + good + ", x_reg: 0.1, smoothing: 1}",
-       "interactions[0].potential.smoothing: unknown key"},
+      {"{type: spline, samples: " + good + ", x_reg: 0.1, smooth: 1}",
+       "interactions[0].potential.smooth: unknown key"},
+      {"{type: spline, samples: " + good + ", x_reg: 0.1, smoothing: -1}",
+       "interactions[0].potential.smoothing: must be >= 0 (0: the spline interpolates"},
+      {"{type: spline, samples: " + good + ", x_reg: 0.1, smoothing: lots}",
+       "interactions[0].potential.smoothing: expected a finite number"},
       {"{type: spline, file: nope.csv, x_reg: 0.1}",
        "interactions[0].potential.file: " + (dir / "nope.csv").string() + ": cannot open file"},
       {"{type: spline, file: bad.csv, x_reg: 0.1}",
@@ -228,6 +232,9 @@ TEST(CustomLawInput, EverySplineKeyIsChecked) {
   std::ofstream(dir / "good.csv") << "x;phi  # a header\n# comment\n0.1;5\n0.2\t1\n\n0.4 -0.5\n"
                                   << "0.8, -0.1\n1.6, 0\n";
   EXPECT_EQ(model_error("{type: spline, file: good.csv, x_reg: 0.1}", dir.string()), "");
+  EXPECT_EQ(model_error("{type: spline, file: good.csv, smoothing: 1.0e-4, x_reg: 0.1}",
+                        dir.string()),
+            "");
   fs::remove_all(dir);
 }
 

@@ -178,9 +178,15 @@ TEST(CustomLaws, MolecularSsipGradientAndHessianMatchCentralDifferences) {
       formula_law("-C/x^6 + D*exp(-x/l)/x", {{"C", 1.0}, {"D", 0.5}, {"l", 0.4}}, 0.05);
   const auto debye = [](double x) { return -1.0 / std::pow(x, 6) + 0.5 * std::exp(-x / 0.4) / x; };
   const MoleculePotential spline({spline_term(debye, 0.1, 12.0, 400)}, 0.1);
+  PotentialTerm smoothed = spline_term(debye, 0.1, 12.0, 400);
+  {
+    const auto& sp = static_cast<const SampledPotential&>(*smoothed.custom);
+    smoothed.custom = std::make_shared<SampledPotential>(sp.x(), sp.phi(), 1e-6);
+  }
+  const MoleculePotential smoothing({smoothed}, 0.1);
   const section::CrossSection s1 = ellipse(), s2 = circle(0.3, 0.8);
   DeterministicRandom rng(19);
-  for (const MoleculePotential* phi : {&formula, &spline}) {
+  for (const MoleculePotential* phi : {&formula, &spline, &smoothing}) {
     const MolecularLaw law(s1, s2, *phi, 3);
     for (int trial = 0; trial < 3; ++trial) {
       const Vec3 R = Vec3(1.2, 0.3, -0.4) + 0.2 * rng.vector_in_ball(1.0);
@@ -271,6 +277,31 @@ TEST(SplineLaw, ConvergesAtFourthOrderToTheLawItSamples) {
   EXPECT_GT(de[1][0], 13.5);
   EXPECT_LT(de[1][0], 17.0);
   EXPECT_GT(de[1][0], de[0][0]);
+  // Noisy samples (+-1e-3 on exp(-x), 201 on [0.5, 10.5]): the smoothing spline's Phi' is
+  // closer to the law's than the interpolating spline's
+  {
+    std::vector<double> x, y;
+    unsigned state = 1;
+    for (int i = 0; i < 201; ++i) {
+      x.push_back(0.5 + 10.0 * i / 200);
+      state = state * 1103515245u + 12345u;
+      y.push_back(std::exp(-x.back()) + ((state >> 8) % 1000 / 1000.0 - 0.5) * 2e-3);
+    }
+    const auto slope_error = [&](double smoothing) {
+      const SampledPotential sp(x, y, smoothing);
+      double m = 0, p, d1, d2;
+      for (double t = 0.5; t <= 10.5; t += 0.001) {
+        sp.evaluate(t, p, d1, d2);
+        m = std::max(m, std::abs(d1 + std::exp(-t)));
+      }
+      return m;
+    };
+    const double interpolating = slope_error(0), smoothed = slope_error(1e-4);
+    std::printf("noisy samples: max |Phi' error| interpolating %.3g, smoothing 1e-4 %.3g\n",
+                interpolating, smoothed);
+    EXPECT_LT(smoothed, 0.6 * interpolating);
+    EXPECT_THROW(SampledPotential(x, y, -1.0), SampleError);
+  }
   // C2 at a sample, and the samples are interpolated
   const SampledPotential sp({0.5, 0.7, 1.0, 1.2, 1.6, 2.0}, {3.0, 1.0, -0.5, -0.3, -0.05, 0.0});
   double p0, a1, a2, p1, b1, b2;
