@@ -60,18 +60,62 @@ def read_vtu_point_arrays(path):
                for i in range(pd.GetNumberOfArrays())}
         out["Points"] = vtk_to_numpy(g.GetPoints().GetData()).astype(float)
         return out
-    root = ET.parse(path).getroot()
-    piece = root.find("./UnstructuredGrid/Piece")
-    out = {}
+    a = vtu_arrays_without_vtk(path)
+    out = {k[len("point "):]: v.astype(float) for k, v in a.items() if k.startswith("point ")}
+    out["Points"] = a["Points"].astype(float)
+    return out
+
+
+def vtu_arrays_without_vtk(path):
+    """Every array of a VTU file as sectio writes it (docs/results.md, "Encoding"), with numpy
+    and zlib only: {"Points", "connectivity", "offsets", "types", "point NAME", "cell NAME",
+    "field NAME"}. ASCII arrays from the text; appended ones (format="appended") from the
+    bytes after the '_' of <AppendedData>: a UInt64 byte count and the bytes, or with
+    compressor="vtkZLibDataCompressor" the header [blocks, block size, partial last block
+    size, compressed sizes] and the zlib blocks."""
+    import zlib
+    with open(path, "rb") as f:
+        data = f.read()
+    at = data.find(b"<AppendedData")
+    xml = data if at < 0 else data[:at] + b"</VTKFile>"
+    start = 0 if at < 0 else data.index(b"_", data.index(b">", at)) + 1
+    root = ET.fromstring(xml)
+    order = ">" if root.get("byte_order") == "BigEndian" else "<"
+    if root.get("header_type", "UInt32") != "UInt64":
+        raise ValueError(f"{path}: header_type {root.get('header_type')}, not UInt64")
+    zipped = root.get("compressor") == "vtkZLibDataCompressor"
+    u64 = np.dtype(order + "u8")
+    types = {"Float64": order + "f8", "Float32": order + "f4", "Int64": order + "i8",
+             "Int32": order + "i4", "UInt8": "u1"}
 
     def values(da):
-        v = np.array((da.text or "").split(), dtype=float)
+        t = types[da.get("type")]
+        if da.get("format") != "appended":
+            v = np.array((da.text or "").split(), dtype=t)
+        else:
+            k = start + int(da.get("offset"))
+            if zipped:
+                blocks = int(np.frombuffer(data, u64, 1, k)[0])
+                sizes = np.frombuffer(data, u64, blocks, k + 24).astype(int)
+                k += 24 + 8 * blocks
+                raw = b"".join(zlib.decompress(data[k + sum(sizes[:b]):k + sum(sizes[:b + 1])])
+                               for b in range(blocks))
+            else:
+                raw = data[k + 8:k + 8 + int(np.frombuffer(data, u64, 1, k)[0])]
+            v = np.frombuffer(raw, t)
         nc = int(da.get("NumberOfComponents", "1"))
         return v.reshape(-1, nc) if nc > 1 else v
 
-    for da in piece.findall("./PointData/DataArray"):
+    grid = root.find("./UnstructuredGrid")
+    piece = grid.find("./Piece")
+    out = {"Points": values(piece.find("./Points/DataArray"))}
+    for da in piece.findall("./Cells/DataArray"):
         out[da.get("Name")] = values(da)
-    out["Points"] = values(piece.find("./Points/DataArray"))
+    for where, kind in ((grid, "field"), (piece, "point"), (piece, "cell")):
+        tag = {"field": "./FieldData/DataArray", "point": "./PointData/DataArray",
+               "cell": "./CellData/DataArray"}[kind]
+        for da in where.findall(tag):
+            out[f"{kind} {da.get('Name')}"] = values(da)
     return out
 
 

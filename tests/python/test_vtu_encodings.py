@@ -14,8 +14,10 @@ same to the bit), then for every .vtu file of every step and part:
   significant digits, which read back to the same double; the same names, types, shapes);
 - binary files: byte_order LittleEndian, header_type UInt64, compressor
   vtkZLibDataCompressor for zlib only, the appended data start and every array offset at a
-  multiple of 8 bytes, and a second reader written here (numpy + zlib, from the format as
-  VTK documents it) gives the same arrays bit for bit;
+  multiple of 8 bytes;
+- a second reader, sectio plot's without VTK (python/tools/sectio_plot.py,
+  vtu_arrays_without_vtk: numpy + zlib, from the format as VTK documents it), gives the same
+  arrays as VTK's reader bit for bit, for the ASCII and the binary files;
 - sizes: raw below half of ASCII, zlib below raw.
 And a bad value (--set output.vtu_format=binary) is refused with exit 2, the key path and
 the allowed values. Exit status 0 on success, 1 with a message on failure.
@@ -25,54 +27,11 @@ import re
 import subprocess
 import sys
 import tempfile
-import zlib
 
 
 def fail(msg):
     print("FAIL: " + msg)
     sys.exit(1)
-
-
-def own_reader(path, np):
-    """{array name: numpy array} of an appended-binary VTU file, decoded from the format
-    (VTK's "VTK XML formats": '_' then per array a UInt64 byte count and the bytes, or the
-    compression header [blocks, block size, last partial size, compressed sizes] and blocks)."""
-    data = open(path, "rb").read()
-    a = data.index(b"<AppendedData")
-    xml = data[:a].decode()
-    start = data.index(b"_", data.index(b">", a)) + 1
-    root = re.search(r"<VTKFile[^>]*>", xml).group(0)
-    order = "<" if 'byte_order="LittleEndian"' in root else ">"
-    zipped = 'compressor="vtkZLibDataCompressor"' in root
-    u64 = np.dtype(order + "u8")
-    types = {"Float64": order + "f8", "Int64": order + "i8", "UInt8": "u1"}
-    out = {}
-    for m in re.finditer(r'<DataArray type="(\w+)" Name="(\w+)"( NumberOfComponents="3")? '
-                         r'format="appended" offset="(\d+)"/>', xml):
-        at = start + int(m.group(4))
-        if zipped:
-            blocks, size, last = np.frombuffer(data, u64, 3, at)
-            sizes = np.frombuffer(data, u64, int(blocks), at + 24)
-            pos, raw = at + 24 + 8 * int(blocks), b""
-            for k, c in enumerate(sizes):
-                block = zlib.decompress(data[pos:pos + int(c)])
-                want = last if (k + 1 == blocks and last) else size
-                if len(block) != want:
-                    fail(f"{path}: {m.group(2)} block {k} has {len(block)} bytes, not {want}")
-                raw += block
-                pos += int(c)
-        else:
-            n = int(np.frombuffer(data, u64, 1, at)[0])
-            raw = data[at + 8:at + 8 + n]
-        v = np.frombuffer(raw, types[m.group(1)])
-        # keys as read() names them: "point NAME", "cell NAME", Points, connectivity, ...
-        section = max(("<PointData", "<CellData", "<Points>", "<Cells>"),
-                      key=lambda t: xml.rfind(t, 0, m.start()))
-        key = {"<PointData": "point ", "<CellData": "cell "}.get(section, "") + m.group(2)
-        if key in out:
-            fail(f"{path}: two arrays '{key}'")
-        out[key] = v.reshape(-1, 3) if m.group(3) else v
-    return out
 
 
 def main():
@@ -86,6 +45,8 @@ def main():
     except ImportError as e:
         fail(f"needs python3-vtk9 and python3-numpy: {e}")
     model = os.path.join(source, "examples", "crosslinked_network", "network.yaml")
+    sys.path.insert(0, os.path.join(source, "python", "tools"))
+    import sectio_plot  # its reader without VTK: numpy + zlib
     env = dict(os.environ, OMP_NUM_THREADS="1")
     messages = vtk.vtkStringOutputWindow()  # VTK's errors and warnings, collected
     vtk.vtkOutputWindow.SetInstance(messages)
@@ -170,15 +131,19 @@ def main():
                              f"({a.dtype}{a.shape} vs {binary[key].dtype}{binary[key].shape})")
                     largest = max(largest, a.nbytes)
                     compared += 1
-                mine = own_reader(path, np)
+            # the second reader (numpy + zlib), on the ASCII and the binary files
+            for enc in ("ascii", "raw", "zlib"):
+                path = os.path.join(out[enc], f)
+                mine = sectio_plot.vtu_arrays_without_vtk(path)
+                if mine.keys() != text.keys():
+                    fail(f"{path}: the second reader's arrays "
+                         f"{sorted(mine.keys() ^ text.keys())} differ from VTK's")
                 for key, a in mine.items():
                     # (VTK's cell array holds the offsets with a leading 0)
-                    b = text[key][1:] if key == "offsets" else text.get(key)
-                    if b is None or not same(a, b):
-                        fail(f"{path}: the own reader's '{key}' differs from VTK's")
+                    b = text[key][1:] if key == "offsets" else text[key]
+                    if not same(a, b):
+                        fail(f"{path}: the second reader's '{key}' differs from VTK's")
                     compared += 1
-                if len(mine) != len(text) - 2:  # all but the field data (ASCII inline)
-                    fail(f"{path}: the own reader found {len(mine)} arrays, VTK {len(text)}")
         return len(files), compared, largest, empty, size
 
     with tempfile.TemporaryDirectory(prefix="sectio_vtu_enc_") as tmp:
@@ -211,8 +176,8 @@ def main():
                 or "expected one of zlib, raw, ascii" not in bad.stderr:
             fail(f"vtu_format binary: exit {bad.returncode}\n{bad.stderr}")
         print(f"OK: {files} files x 2 binary encodings, {compared} arrays bit for bit "
-              f"(largest {largest} bytes, {empty} empty piece); sizes ascii {size['ascii']}, raw {size['raw']} "
-              f"({size['raw'] / size['ascii']:.3f}), zlib {size['zlib']} "
+              f"(largest {largest} bytes, {empty} empty piece); sizes ascii {size['ascii']}, "
+              f"raw {size['raw']} ({size['raw'] / size['ascii']:.3f}), zlib {size['zlib']} "
               f"({size['zlib'] / size['ascii']:.3f}) bytes")
     return 0
 
