@@ -42,7 +42,7 @@ def fail(msg):
 
 def read_vtu_point_arrays(path):
     """Point coordinates and point data of one VTU file: through VTK's reader when VTK is
-    installed (ASCII, binary and compressed files alike), else an ASCII XML parser."""
+    installed, else vtu_arrays_without_vtk (ASCII, binary and compressed files alike)."""
     try:
         import vtk
         from vtk.util.numpy_support import vtk_to_numpy
