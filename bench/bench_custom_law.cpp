@@ -24,14 +24,16 @@ constexpr double kEps = 0.2, kSigma = 0.3, kDebyeK = 1.0, kDebyeL = 0.8;
 MoleculePotential law(int kind) {
   PotentialTerm t;
   switch (kind) {
-    case 0: return MoleculePotential::lennard_jones(kEps, kSigma, 0.1);
+    case 0:
+      return MoleculePotential::lennard_jones(kEps, kSigma, 0.1);
     case 1:
       t.kind = PotentialTerm::Kind::Formula;
       t.custom = std::make_shared<FormulaPotential>(
           "4*eps*((sigma/x)^12 - (sigma/x)^6)",
           std::map<std::string, double>{{"eps", kEps}, {"sigma", kSigma}});
       return MoleculePotential({t}, 0.1);
-    case 2: return MoleculePotential::debye(kDebyeK, kDebyeL, 0.1);
+    case 2:
+      return MoleculePotential::debye(kDebyeK, kDebyeL, 0.1);
     default: {
       const MoleculePotential d = MoleculePotential::debye(kDebyeK, kDebyeL);
       std::vector<double> x, y;

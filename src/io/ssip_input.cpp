@@ -210,7 +210,8 @@ potential::PotentialTerm read_formula(const NodeReader& r) {
     for (const std::string& name : names) {
       bool identifier = !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) ||
                                           name[0] == '_');
-      for (char c : name) identifier = identifier && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+      for (char c : name)
+        identifier = identifier && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
       if (!identifier)
         pr.fail(name, "a parameter name is a letter or '_' followed by letters, digits or '_'");
       if (std::find(reserved.begin(), reserved.end(), name) != reserved.end())
@@ -287,7 +288,8 @@ void read_samples_file(const NodeReader& r, const std::string& path, std::vector
     }
     header_allowed = false;
     if (x.size() >= potential::SampledPotential::kMaxSamples)
-      r.fail("file", path + ": more than " + with_commas(double(potential::SampledPotential::kMaxSamples)) +
+      r.fail("file", path + ": more than " +
+                         with_commas(double(potential::SampledPotential::kMaxSamples)) +
                          " samples");
     x.push_back(va);
     phi.push_back(vb);

@@ -42,19 +42,26 @@ inline double ipow_nonneg(double v, int n) {
 
 inline Jet apply(const FormulaPotential::Instruction& I, const Jet& A, const Jet& B) {
   switch (I.op) {
-    case Op::Add: return {A.v + B.v, A.d + B.d, A.s + B.s};
-    case Op::Sub: return {A.v - B.v, A.d - B.d, A.s - B.s};
+    case Op::Add:
+      return {A.v + B.v, A.d + B.d, A.s + B.s};
+    case Op::Sub:
+      return {A.v - B.v, A.d - B.d, A.s - B.s};
     case Op::Mul:
       return {A.v * B.v, A.d * B.v + A.v * B.d, A.s * B.v + 2.0 * A.d * B.d + A.v * B.s};
     case Op::Div: {
       const double r = 1.0 / B.v, q = A.v * r, q1 = (A.d - q * B.d) * r;
       return {q, q1, (A.s - 2.0 * q1 * B.d - q * B.s) * r};
     }
-    case Op::Neg: return {-A.v, -A.d, -A.s};
-    case Op::AddC: return {A.v + I.c, A.d, A.s};
-    case Op::MulC: return {A.v * I.c, A.d * I.c, A.s * I.c};
-    case Op::DivC: return {A.v / I.c, A.d / I.c, A.s / I.c};
-    case Op::CSub: return {I.c - A.v, -A.d, -A.s};
+    case Op::Neg:
+      return {-A.v, -A.d, -A.s};
+    case Op::AddC:
+      return {A.v + I.c, A.d, A.s};
+    case Op::MulC:
+      return {A.v * I.c, A.d * I.c, A.s * I.c};
+    case Op::DivC:
+      return {A.v / I.c, A.d / I.c, A.s / I.c};
+    case Op::CSub:
+      return {I.c - A.v, -A.d, -A.s};
     case Op::CDiv: {
       const double r = 1.0 / A.v, q = I.c * r, q1 = -q * A.d * r;
       return {q, q1, -(2.0 * q1 * A.d + q * A.s) * r};
@@ -121,9 +128,9 @@ struct FunctionInfo {
 };
 // pow is a function of two arguments, the same as '^'
 constexpr FunctionInfo kFunctions[] = {
-    {"exp", Op::Exp, 1},   {"log", Op::Log, 1},   {"sqrt", Op::Sqrt, 1}, {"sin", Op::Sin, 1},
-    {"cos", Op::Cos, 1},   {"tanh", Op::Tanh, 1}, {"sinh", Op::Sinh, 1}, {"cosh", Op::Cosh, 1},
-    {"erf", Op::Erf, 1},   {"erfc", Op::Erfc, 1}, {"pow", Op::PowC, 2}};
+    {"exp", Op::Exp, 1}, {"log", Op::Log, 1},   {"sqrt", Op::Sqrt, 1}, {"sin", Op::Sin, 1},
+    {"cos", Op::Cos, 1}, {"tanh", Op::Tanh, 1}, {"sinh", Op::Sinh, 1}, {"cosh", Op::Cosh, 1},
+    {"erf", Op::Erf, 1}, {"erfc", Op::Erfc, 1}, {"pow", Op::PowC, 2}};
 
 const FunctionInfo* find_function(const std::string& name) {
   for (const auto& f : kFunctions)
@@ -133,22 +140,44 @@ const FunctionInfo* find_function(const std::string& name) {
 
 const char* op_name(Op op) {
   switch (op) {
-    case Op::Add: case Op::AddC: return "addition";
-    case Op::Sub: case Op::CSub: return "subtraction";
-    case Op::Mul: case Op::MulC: return "multiplication";
-    case Op::Div: case Op::DivC: case Op::CDiv: return "division";
-    case Op::Neg: return "negation";
-    case Op::IPow: case Op::PowC: return "power";
-    case Op::Exp: return "exp";
-    case Op::Log: return "log";
-    case Op::Sqrt: return "sqrt";
-    case Op::Sin: return "sin";
-    case Op::Cos: return "cos";
-    case Op::Tanh: return "tanh";
-    case Op::Sinh: return "sinh";
-    case Op::Cosh: return "cosh";
-    case Op::Erf: return "erf";
-    case Op::Erfc: return "erfc";
+    case Op::Add:
+    case Op::AddC:
+      return "addition";
+    case Op::Sub:
+    case Op::CSub:
+      return "subtraction";
+    case Op::Mul:
+    case Op::MulC:
+      return "multiplication";
+    case Op::Div:
+    case Op::DivC:
+    case Op::CDiv:
+      return "division";
+    case Op::Neg:
+      return "negation";
+    case Op::IPow:
+    case Op::PowC:
+      return "power";
+    case Op::Exp:
+      return "exp";
+    case Op::Log:
+      return "log";
+    case Op::Sqrt:
+      return "sqrt";
+    case Op::Sin:
+      return "sin";
+    case Op::Cos:
+      return "cos";
+    case Op::Tanh:
+      return "tanh";
+    case Op::Sinh:
+      return "sinh";
+    case Op::Cosh:
+      return "cosh";
+    case Op::Erf:
+      return "erf";
+    case Op::Erfc:
+      return "erfc";
   }
   return "operation";
 }
@@ -234,13 +263,17 @@ class Compiler {
     if (is_const(a) && is_const(b)) {
       const double x = val(a), y = val(b);
       switch (o) {
-        case '+': return folded(x + y, pos, "sum");
-        case '-': return folded(x - y, pos, "difference");
-        case '*': return folded(x * y, pos, "product");
+        case '+':
+          return folded(x + y, pos, "sum");
+        case '-':
+          return folded(x - y, pos, "difference");
+        case '*':
+          return folded(x * y, pos, "product");
         case '/':
           if (y == 0) throw FormulaError("division by zero", pos);
           return folded(x / y, pos, "quotient");
-        default: return folded(std::pow(x, y), pos, "power");
+        default:
+          return folded(std::pow(x, y), pos, "power");
       }
     }
     switch (o) {
@@ -250,7 +283,8 @@ class Compiler {
         return op(Op::Add, a, b, pos);
       case '-':
         if (is_const(b)) return val(b) == 0 ? a : op(Op::AddC, a, 0, pos, -val(b));
-        if (is_const(a)) return val(a) == 0 ? op(Op::Neg, b, 0, pos) : op(Op::CSub, b, 0, pos, val(a));
+        if (is_const(a))
+          return val(a) == 0 ? op(Op::Neg, b, 0, pos) : op(Op::CSub, b, 0, pos, val(a));
         return op(Op::Sub, a, b, pos);
       case '*':
         if (is_const(a)) std::swap(a, b);
@@ -267,7 +301,8 @@ class Compiler {
         }
         if (is_const(a)) return op(Op::CDiv, b, 0, pos, val(a));
         return op(Op::Div, a, b, pos);
-      default: return power(a, b, pos);
+      default:
+        return power(a, b, pos);
     }
   }
   int power(int a, int b, int pos) {
@@ -306,10 +341,11 @@ class Compiler {
   void expect(char c, const std::string& what) {
     skip();
     if (i_ >= t_.size())
-      throw FormulaError("expected '" + std::string(1, c) + "' " + what + ", found the end", int(i_));
-    if (t_[i_] != c)
-      throw FormulaError("expected '" + std::string(1, c) + "' " + what + ", found '" + t_[i_] + "'",
+      throw FormulaError("expected '" + std::string(1, c) + "' " + what + ", found the end",
                          int(i_));
+    if (t_[i_] != c)
+      throw FormulaError(
+          "expected '" + std::string(1, c) + "' " + what + ", found '" + t_[i_] + "'", int(i_));
     ++i_;
   }
   void deeper(int depth) {
@@ -366,7 +402,8 @@ class Compiler {
     deeper(depth);
     const int a = primary(depth + 1);
     skip();
-    if (i_ < t_.size() && (t_[i_] == '^' || (t_[i_] == '*' && i_ + 1 < t_.size() && t_[i_ + 1] == '*'))) {
+    if (i_ < t_.size() &&
+        (t_[i_] == '^' || (t_[i_] == '*' && i_ + 1 < t_.size() && t_[i_ + 1] == '*'))) {
       const int pos = int(i_);
       i_ += t_[i_] == '^' ? 1 : 2;
       return binary('^', a, unary(depth + 1), pos);
@@ -376,7 +413,8 @@ class Compiler {
   int primary(int depth) {
     deeper(depth);
     skip();
-    if (i_ >= t_.size()) throw FormulaError("expected a number, a name or '(', found the end", int(i_));
+    if (i_ >= t_.size())
+      throw FormulaError("expected a number, a name or '(', found the end", int(i_));
     const char c = t_[i_];
     if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') return number();
     if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') return name(depth);
@@ -415,8 +453,7 @@ class Compiler {
     const std::string id = t_.substr(start, i_ - start);
     const int pos = int(start);
     if (const FunctionInfo* f = find_function(id)) {
-      if (!peek('('))
-        throw FormulaError("'" + id + "' is a function: write " + id + "(...)", pos);
+      if (!peek('(')) throw FormulaError("'" + id + "' is a function: write " + id + "(...)", pos);
       ++i_;
       std::vector<int> args = {sum(depth + 1)};
       while (peek(',')) {
@@ -440,9 +477,10 @@ class Compiler {
     }
     std::string known = "x, pi";
     for (const auto& [p, v] : params_) known += ", " + p;
-    throw FormulaError("unknown name '" + id + "' (known: " + known +
-                           "; functions: exp, log, sqrt, pow, sin, cos, tanh, sinh, cosh, erf, erfc)",
-                       pos);
+    throw FormulaError(
+        "unknown name '" + id + "' (known: " + known +
+            "; functions: exp, log, sqrt, pow, sin, cos, tanh, sinh, cosh, erf, erfc)",
+        pos);
   }
 
   const std::string& t_;

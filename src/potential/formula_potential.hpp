@@ -40,8 +40,8 @@ std::string formula_caret(const std::string& text, int position);
 
 class FormulaPotential final : public CustomPotential {
  public:
-  static constexpr std::size_t kMaxLength = 4000;      // characters of a formula
-  static constexpr std::size_t kMaxOperations = 256;   // after simplification
+  static constexpr std::size_t kMaxLength = 4000;     // characters of a formula
+  static constexpr std::size_t kMaxOperations = 256;  // after simplification
   static constexpr int kMaxDepth = 500;  // grammar levels: about 100 nested parentheses
 
   // Throws FormulaError (syntax, unknown name, a parameter not used, a constant
@@ -64,10 +64,13 @@ class FormulaPotential final : public CustomPotential {
   // Names the parser knows besides the parameters (x, pi and the functions).
   static std::vector<std::string> reserved_names();
 
+  // clang-format off
   enum class Op : unsigned char {
     Add, Sub, Mul, Div, Neg, AddC, MulC, DivC, CDiv, CSub, IPow, PowC,
     Exp, Log, Sqrt, Sin, Cos, Tanh, Sinh, Cosh, Erf, Erfc
   };
+  // clang-format on
+
   struct Instruction {
     Op op;
     int a = 0, b = 0;  // operand slots (slot 0 is x)

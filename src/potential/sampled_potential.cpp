@@ -8,8 +8,7 @@
 
 namespace sectio::potential {
 
-SampledPotential::SampledPotential(std::vector<double> x, std::vector<double> phi,
-                                   double smoothing)
+SampledPotential::SampledPotential(std::vector<double> x, std::vector<double> phi, double smoothing)
     : x_(std::move(x)), y_(std::move(phi)), smoothing_(smoothing) {
   const std::size_t n = x_.size();
   if (y_.size() != n) throw SampleError("as many x as Phi values are needed", -1);
@@ -19,9 +18,9 @@ SampledPotential::SampledPotential(std::vector<double> x, std::vector<double> ph
                           std::to_string(n),
                       -1);
   if (n > kMaxSamples)
-    throw SampleError("a table has at most " + std::to_string(kMaxSamples) + " samples, got " +
-                          std::to_string(n),
-                      -1);
+    throw SampleError(
+        "a table has at most " + std::to_string(kMaxSamples) + " samples, got " + std::to_string(n),
+        -1);
   double largest = 0;
   for (std::size_t i = 0; i < n; ++i) {
     std::ostringstream m;
@@ -34,8 +33,8 @@ SampledPotential::SampledPotential(std::vector<double> x, std::vector<double> ph
       throw SampleError(m.str(), 0);
     }
     if (i > 0 && !(x_[i] > x_[i - 1])) {
-      m << "sample " << i << ": x must increase strictly (x = " << x_[i] << " after "
-        << x_[i - 1] << ")";
+      m << "sample " << i << ": x must increase strictly (x = " << x_[i] << " after " << x_[i - 1]
+        << ")";
       throw SampleError(m.str(), int(i));
     }
     largest = std::max(largest, std::abs(y_[i]));
@@ -111,14 +110,16 @@ SampledPotential::SampledPotential(std::vector<double> x, std::vector<double> ph
     M.segment(1, m) = gamma;
     for (std::size_t i = 0; i < n; ++i) y_[i] = fit(Eigen::Index(i));
   }
-  if (!M.allFinite() || !std::all_of(y_.begin(), y_.end(), [](double v) { return std::isfinite(v); }))
+  if (!M.allFinite() ||
+      !std::all_of(y_.begin(), y_.end(), [](double v) { return std::isfinite(v); }))
     throw SampleError("the spline through the samples is not finite", -1);
 
   b_.resize(n - 1);
   c_.resize(n - 1);
   d_.resize(n - 1);
   for (std::size_t i = 0; i + 1 < n; ++i) {
-    b_[i] = (y_[i + 1] - y_[i]) / h[i] - h[i] * (2.0 * M(Eigen::Index(i)) + M(Eigen::Index(i + 1))) / 6.0;
+    b_[i] = (y_[i + 1] - y_[i]) / h[i] -
+            h[i] * (2.0 * M(Eigen::Index(i)) + M(Eigen::Index(i + 1))) / 6.0;
     c_[i] = 0.5 * M(Eigen::Index(i));
     d_[i] = (M(Eigen::Index(i + 1)) - M(Eigen::Index(i))) / (6.0 * h[i]);
   }

@@ -98,8 +98,7 @@ TEST(CustomLawInput, FormulaErrorsAreLocatedWithACaret) {
                               ": interactions[0].potential.formula: ";
     EXPECT_EQ(e.rfind(where, 0), 0u) << e << "\nexpected: " << where;
     EXPECT_NE(e.find(c.message), std::string::npos) << e;
-    const std::string caret =
-        "\n  " + c.formula + "\n" + std::string(2 + c.offset, ' ') + "^";
+    const std::string caret = "\n  " + c.formula + "\n" + std::string(2 + c.offset, ' ') + "^";
     EXPECT_NE(e.find(caret), std::string::npos) << e << "\nexpected caret:" << caret;
   }
   // an empty formula: the caret at its start
@@ -167,8 +166,8 @@ TEST(CustomLawInput, EveryFormulaKeyIsChecked) {
   const std::string fifty = std::string(50, '(') + "1/x" + std::string(50, ')');
   EXPECT_EQ(model_error("{type: formula, formula: \"" + fifty + "\"}"), "");
   // a closed-form law has no formula
-  const std::string closed = model_error(
-      "{type: formula, formula: \"-1/x^6\"}\n    ssip: small_gap");
+  const std::string closed =
+      model_error("{type: formula, formula: \"-1/x^6\"}\n    ssip: small_gap");
   EXPECT_NE(closed.find("a formula or table law has no closed form (use quadrature)"),
             std::string::npos)
       << closed;
@@ -232,19 +231,20 @@ TEST(CustomLawInput, EverySplineKeyIsChecked) {
   std::ofstream(dir / "good.csv") << "x;phi  # a header\n# comment\n0.1;5\n0.2\t1\n\n0.4 -0.5\n"
                                   << "0.8, -0.1\n1.6, 0\n";
   EXPECT_EQ(model_error("{type: spline, file: good.csv, x_reg: 0.1}", dir.string()), "");
-  EXPECT_EQ(model_error("{type: spline, file: good.csv, smoothing: 1.0e-4, x_reg: 0.1}",
-                        dir.string()),
-            "");
+  EXPECT_EQ(
+      model_error("{type: spline, file: good.csv, smoothing: 1.0e-4, x_reg: 0.1}", dir.string()),
+      "");
   fs::remove_all(dir);
 }
 
 TEST(CustomLawInput, SectionFileFormulaLawIsLocatedAndEvaluated) {
-  const std::string head = "section1: {shape: circle, radius: 0.3}\n"
-                           "section2: {shape: circle, radius: 0.2}\n";
+  const std::string head =
+      "section1: {shape: circle, radius: 0.3}\n"
+      "section2: {shape: circle, radius: 0.2}\n";
   const std::string tail = "R21: [0.1, 0.7, 0.2]\nPsi21: [0.1, 0.2, 0.3]\nresolution: 4\n";
   try {
-    sectio::app::evaluate_section_text(head + "law: {type: formula, formula: \"-1/x^6 + )\"}\n" + tail,
-                                       "s.yaml", false, "");
+    sectio::app::evaluate_section_text(
+        head + "law: {type: formula, formula: \"-1/x^6 + )\"}\n" + tail, "s.yaml", false, "");
     ADD_FAILURE() << "accepted";
   } catch (const sectio::app::SectionInputError& e) {
     const std::string line = "law: {type: formula, formula: \"-1/x^6 + )\"}";
@@ -263,9 +263,9 @@ TEST(CustomLawInput, SectionFileFormulaLawIsLocatedAndEvaluated) {
         .get<double>();
   };
   const double builtin = pi("{type: lennard_jones, epsilon: 0.5, sigma: 0.1, x_reg: 0.05}");
-  const double formula = pi(
-      "{type: formula, formula: \"4*eps*((sigma/x)^12 - (sigma/x)^6)\", parameters: {eps: 0.5, "
-      "sigma: 0.1}, x_reg: 0.05}");
+  const double formula =
+      pi("{type: formula, formula: \"4*eps*((sigma/x)^12 - (sigma/x)^6)\", parameters: {eps: 0.5, "
+         "sigma: 0.1}, x_reg: 0.05}");
   EXPECT_NEAR(formula, builtin, 1e-12 * std::abs(builtin));
   // sectio section --table: the SSIP table of the formula law is the built-in law's
   const fs::path dir = fs::temp_directory_path() / ("sectio_ftable_" + std::to_string(::getpid()));
@@ -273,7 +273,8 @@ TEST(CustomLawInput, SectionFileFormulaLawIsLocatedAndEvaluated) {
   const auto table_pi = [&](const std::string& law, const std::string& name) {
     const std::string out = (dir / name).string();
     const auto j = sectio::app::evaluate_section_text(
-        head + "law: " + law + "\n" + "R21: [0.1, 0.9, 0.2]\nresolution: 2\n", "s.yaml", false, out);
+        head + "law: " + law + "\n" + "R21: [0.1, 0.9, 0.2]\nresolution: 2\n", "s.yaml", false,
+        out);
     EXPECT_TRUE(fs::exists(out));
     return j["table"]["pi"].get<double>();
   };
@@ -285,8 +286,8 @@ TEST(CustomLawInput, SectionFileFormulaLawIsLocatedAndEvaluated) {
   EXPECT_NEAR(tf, tb, 1e-12 * std::abs(tb));
   EXPECT_NE(tb, 0.0);
   fs::remove_all(dir);
-  const double spline = pi(
-      "{type: spline, samples: [[0.05, 3], [0.1, 0], [0.2, -0.1], [0.5, -0.01], [1.0, 0]], "
-      "x_reg: 0.05}");
+  const double spline =
+      pi("{type: spline, samples: [[0.05, 3], [0.1, 0], [0.2, -0.1], [0.5, -0.01], [1.0, 0]], "
+         "x_reg: 0.05}");
   EXPECT_TRUE(std::isfinite(spline));
 }

@@ -65,7 +65,8 @@ void expect_same(const PhiValue& a, const PhiValue& b, const PhiValue& scale, do
   EXPECT_LE(std::abs(a.d1 - b.d1), tol * std::abs(scale.d1)) << what << " d1";
   EXPECT_LE(std::abs(a.d2 - b.d2), tol * std::abs(scale.d2)) << what << " d2";
   EXPECT_LE(std::abs(a.g - b.g), tol * std::abs(scale.g)) << what << " g";
-  EXPECT_LE(std::abs(a.h - b.h), 1e3 * tol * (std::abs(scale.h) + std::abs(scale.g))) << what << " h";
+  EXPECT_LE(std::abs(a.h - b.h), 1e3 * tol * (std::abs(scale.h) + std::abs(scale.g)))
+      << what << " h";
 }
 
 section::CrossSection circle(double r, double rho = 1.0) {
@@ -153,8 +154,7 @@ TEST(FormulaLaw, JetsMatchCentralDifferences) {
   for (double x : {0.3, 0.8, 1.7, 3.1}) {
     const double h = 1e-5 * x;
     const PhiValue v = p.evaluate(x), vp = p.evaluate(x + h), vm = p.evaluate(x - h);
-    EXPECT_NEAR(v.d1, (vp.phi - vm.phi) / (2 * h), 1e-8 * (std::abs(v.d1) + std::abs(v.phi)))
-        << x;
+    EXPECT_NEAR(v.d1, (vp.phi - vm.phi) / (2 * h), 1e-8 * (std::abs(v.d1) + std::abs(v.phi))) << x;
     EXPECT_NEAR(v.d2, (vp.d1 - vm.d1) / (2 * h), 1e-8 * (std::abs(v.d2) + std::abs(v.d1))) << x;
     // second differences of Phi itself
     EXPECT_NEAR(v.d2, (vp.phi - 2 * v.phi + vm.phi) / (h * h),
@@ -205,8 +205,8 @@ TEST(CustomLaws, MolecularSsipGradientAndHessianMatchCentralDifferences) {
 
 TEST(CustomLaws, FormulaSsipEqualsTheBuiltInSsip) {
   const MoleculePotential builtin = MoleculePotential::lennard_jones(0.4, 0.2, 0.1);
-  const MoleculePotential formula = formula_law(
-      "4*e*((s/x)^12 - (s/x)^6)", {{"e", 0.4}, {"s", 0.2}}, 0.1);
+  const MoleculePotential formula =
+      formula_law("4*e*((s/x)^12 - (s/x)^6)", {{"e", 0.4}, {"s", 0.2}}, 0.1);
   const section::CrossSection s1 = ellipse(), s2 = circle(0.25);
   const Vec3 R(0.5, 0.45, 0.1), Psi(0.2, -0.3, 0.4);
   auto same = [&](const SsipLaw& a, const SsipLaw& b, double tol, const std::string& what) {
@@ -251,10 +251,11 @@ TEST(SplineLaw, ConvergesAtFourthOrderToTheLawItSamples) {
     std::vector<std::array<double, 3>> r;
     for (int i = 0; i < 2; ++i) {
       r.push_back({e[i][0] / e[i + 1][0], e[i][1] / e[i + 1][1], e[i][2] / e[i + 1][2]});
-      std::printf("%s: spacing %.4g -> half: error ratios Phi %.2f, Phi' %.2f, Phi'' %.2f "
-                  "(max errors then %.3g %.3g %.3g)\n",
-                  exact.describe().c_str(), (b - a) / ((n0 - 1) << i), r[i][0], r[i][1], r[i][2],
-                  e[i + 1][0], e[i + 1][1], e[i + 1][2]);
+      std::printf(
+          "%s: spacing %.4g -> half: error ratios Phi %.2f, Phi' %.2f, Phi'' %.2f "
+          "(max errors then %.3g %.3g %.3g)\n",
+          exact.describe().c_str(), (b - a) / ((n0 - 1) << i), r[i][0], r[i][1], r[i][2],
+          e[i + 1][0], e[i + 1][1], e[i + 1][2]);
     }
     return r;
   };
@@ -333,7 +334,8 @@ TEST(SplineLaw, ConvergesAtFourthOrderToTheLawItSamples) {
 TEST(CustomLaws, WholeModelWithAFormulaLawGivesTheBuiltInResult) {
   // examples/crossed_fibers_debye/circle.yaml: Debye repulsion between crossed fibres, the
   // built-in law and the same law as a formula through --set
-  const std::string file = std::string(SECTIO_SOURCE_DIR) + "/examples/crossed_fibers_debye/circle.yaml";
+  const std::string file =
+      std::string(SECTIO_SOURCE_DIR) + "/examples/crossed_fibers_debye/circle.yaml";
   const auto solve = [&](const std::vector<std::string>& overrides) {
     const model::ModelDefinition def = io::read_model_file(file, overrides);
     std::ostringstream log;
@@ -342,9 +344,9 @@ TEST(CustomLaws, WholeModelWithAFormulaLawGivesTheBuiltInResult) {
     return o;
   };
   const app::RunOutcome a = solve({});
-  const app::RunOutcome b = solve(
-      {"interactions[0].potential={type: formula, formula: \"k*exp(-x/lambda)/x\", "
-       "parameters: {k: 8000, lambda: 0.1}}"});
+  const app::RunOutcome b =
+      solve({"interactions[0].potential={type: formula, formula: \"k*exp(-x/lambda)/x\", "
+             "parameters: {k: 8000, lambda: 0.1}}"});
   ASSERT_EQ(a.result.final_state.size(), b.result.final_state.size());
   double moved = 0, diff = 0;
   for (std::size_t i = 0; i < a.result.final_state.size(); ++i)
