@@ -133,6 +133,10 @@ SampledPotential::SampledPotential(std::vector<double> x, std::vector<double> ph
 
 void SampledPotential::evaluate(double x, double& phi, double& d1, double& d2) const {
   const std::size_t n = x_.size();
+  if (std::isnan(x)) {  // passed on (and no float-to-index cast of NaN below)
+    phi = d1 = d2 = x;
+    return;
+  }
   if (x > x_.back()) {
     phi = d1 = d2 = 0;
     return;
