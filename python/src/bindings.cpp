@@ -346,7 +346,7 @@ PYBIND11_MODULE(_sectio, m) {
           app::RunControl control;
           control.restart = restart;
           control.keep_states = keep_states;
-          control.model_hash = app::model_fingerprint(model_text);
+          control.model_hash = app::model_fingerprint(model_text, def);
           app::OutputClaim claim;
           if (!out_dir.empty()) {
             claim = app::claim_output_folder(def, model_file, out_dir, "python sectio.Model.run");

@@ -21,6 +21,7 @@
 #include "io/model_reader.hpp"
 #include "io/result_writer.hpp"
 #include "io/safe_file.hpp"
+#include "potential/sampled_potential.hpp"
 #include "solve/distributed.hpp"
 #include "solve/dynamic_solver.hpp"
 #include "solve/static_solver.hpp"
@@ -82,6 +83,26 @@ std::string model_fingerprint(const std::string& text) {
   char b[32];
   std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
   return b;
+}
+
+std::string model_fingerprint(const std::string& text, const model::ModelDefinition& def) {
+  std::string all = text;
+  for (const model::InteractionDefinition& i : def.interactions) {
+    if (i.ssip.kind == potential::SsipDefinition::Kind::Table) {
+      std::ifstream in(i.ssip.table_file, std::ios::binary);
+      std::ostringstream bytes;
+      bytes << in.rdbuf();
+      all += "\n--table " + i.ssip.table_file + "\n" + bytes.str();
+    }
+    for (const potential::PotentialTerm& t : i.ssip.potential.terms()) {
+      const auto* sampled = dynamic_cast<const potential::SampledPotential*>(t.custom.get());
+      if (!sampled) continue;
+      all += "\n--samples " + std::to_string(sampled->size()) + "\n";
+      all.append(reinterpret_cast<const char*>(sampled->x().data()), sizeof(double) * sampled->size());
+      all.append(reinterpret_cast<const char*>(sampled->phi().data()), sizeof(double) * sampled->size());
+    }
+  }
+  return all.size() == text.size() ? model_fingerprint(text) : model_fingerprint(all);
 }
 
 OutputClaim claim_output_folder(const model::ModelDefinition& def, const std::string& model_file,
@@ -355,7 +376,7 @@ int run_model(const RunOptions& options, std::ostream& out, std::ostream& err) {
       std::ostringstream text;
       text << in.rdbuf();
       for (const std::string& o : options.overrides) text << "\n--set " << o;
-      control.model_hash = model_fingerprint(text.str());
+      control.model_hash = model_fingerprint(text.str(), def);
     }
     if (const std::string m = memory_problem(def); !m.empty()) throw std::runtime_error(m);
     // Cross-references and stiffness are checked by building the model once here, so that

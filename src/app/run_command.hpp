@@ -61,6 +61,10 @@ struct RunOutcome {
 // FNV-1a fingerprint of a model file's text: the `model_hash` of restart blocks, checked by
 // --restart (and by Python's Model.run(restart=True)).
 std::string model_fingerprint(const std::string& text);
+// The fingerprint of a run's inputs: the model text and the data it refers to (the bytes of
+// SSIP table files, the samples of spline potentials read from CSV files), so that a
+// --restart after one of those files changed is refused like one after an edited model.
+std::string model_fingerprint(const std::string& text, const model::ModelDefinition& def);
 
 // An output folder claimed for one run, as `sectio run` claims it (issue 20.2): refused with
 // kBadInput if one of the run's inputs (the model file, table files) is one of its outputs,

@@ -2044,6 +2044,11 @@ void apply_override(YAML::Node& root, const Override& o, const std::string& file
         return;
       }
       path += (path.empty() ? "" : ".") + name;
+      // A missing (or empty) map on the way is created in its parent: assigning to the
+      // undefined node that `here[name]` returns would not insert it.
+      const bool next_is_key = o.steps[s + 1].second < 0;
+      if (next_is_key && (!here[name].IsDefined() || here[name].IsNull()))
+        here[name] = YAML::Node(YAML::NodeType::Map);
       chain.push_back(here[name]);
     } else {
       if (!here.IsSequence() || index >= long(here.size()))

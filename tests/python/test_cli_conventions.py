@@ -6,6 +6,7 @@ that are sums of steps land on the steps' fractions and on 1.
 Called by ctest as: python3 test_cli_conventions.py <sectio binary> <source dir>
 """
 import json
+import math
 import os
 import re
 import subprocess
@@ -126,6 +127,41 @@ with tempfile.TemporaryDirectory() as tmp:
     p = run(["run", model(10), "--out", sweep, "-q", "--restart", "--set", "solver.load_steps=5"])
     expect(p.returncode == 2 and "--set" in p.stderr,
            f"--restart with other --set values: exit {p.returncode}: {p.stderr}")
+    # A key under a map the file does not have: the map is created on the way.
+    nomap = os.path.join(tmp, "nomap")
+    p = run(["run", model(2), "--out", nomap, "-q", "--set", "output.vtu=false"])
+    expect(p.returncode == 0 and os.path.exists(os.path.join(nomap, "result.json"))
+           and not os.path.exists(os.path.join(nomap, "sectio.pvd")),
+           f"--set output.vtu=false without an output block: exit {p.returncode}: {p.stderr}")
+    # The restart fingerprint covers the data a model reads: a changed spline CSV is another
+    # model, and --restart refuses it like an edited model file.
+    spline_dir = os.path.join(tmp, "spline")
+    os.makedirs(spline_dir)
+    def write_samples(scale):
+        with open(os.path.join(spline_dir, "phi.csv"), "w") as f:
+            f.write("x, Phi\n" + "".join(f"{0.2 + 0.1 * i:.3f}, {scale * math.exp(-(0.2 + 0.1 * i)):.17g}\n"
+                                        for i in range(60)))
+    write_samples(1.0e-3)
+    with open(os.path.join(spline_dir, "spline.yaml"), "w") as f:
+        f.write(MODEL.replace("STEPS", "2").replace("  - {beam: b, at: start, fix: all}\n",
+                "  - {beam: b, at: start, fix: all}\n  - {beam: c, at: start, fix: all}\n"
+                "  - {beam: c, at: end, fix: all}\n")
+                .replace("supports:", "  - name: c\n    geometry: {type: line, start: [0, 0.5, 0], "
+                         "end: [1, 0.5, 0]}\n    elements: 2\n    order: 1\n    section: {shape: circle, "
+                         "radius: 0.05}\n    material: {youngs_modulus: 1.0e4, poisson_ratio: 0.3}\nsupports:", 1)
+                + "interactions:\n  - between: [b, c]\n    potential: {type: spline, file: phi.csv, x_reg: 0.2}\n"
+                  "    ssip: quadrature\n    resolution: 1\n    density: 1.0\n"
+                  "    section: {shape: circle, radius: 0.05}\n")
+    sp_out = os.path.join(spline_dir, "out")
+    p = run(["run", "spline.yaml", "--out", sp_out, "-q", "--stop-after-steps", "1"], cwd=spline_dir)
+    expect(p.returncode == 5, f"spline model, --stop-after-steps 1: exit {p.returncode}: {p.stderr}")
+    write_samples(2.0e-3)
+    p = run(["run", "spline.yaml", "--out", sp_out, "-q", "--restart"], cwd=spline_dir)
+    expect(p.returncode == 2 and "model" in p.stderr,
+           f"--restart after the spline CSV changed: exit {p.returncode}: {p.stderr}")
+    write_samples(1.0e-3)
+    p = run(["run", "spline.yaml", "--out", sp_out, "-q", "--restart"], cwd=spline_dir)
+    expect(p.returncode == 0, f"--restart with the same CSV: exit {p.returncode}: {p.stderr}")
     for spec, needle in [("solver.load_steps=abc", "--set solver.load_steps=abc: solver.load_steps: expected an integer"),
                          ("solver.load_step=3", "--set solver.load_step=3: solver.load_step: unknown key"),
                          ("beams[4].elements=3", "has no entry [4]"),
