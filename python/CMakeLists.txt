@@ -41,4 +41,11 @@ if(SECTIO_BUILD_TESTS)
   set_tests_properties(python.pytest PROPERTIES
     TIMEOUT 1800
     ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1;SECTIO_BINARY=$<TARGET_FILE:sectio>;SECTIO_BUILD_DIR=${CMAKE_BINARY_DIR};SECTIO_CMAKE=${CMAKE_COMMAND}")
+  # The packaging test: pip wheel and pip install of pyproject.toml (setup.py) into fresh
+  # venvs, offline, import and a run from each; setup.py reuses this tree's _sectio.
+  add_test(NAME packaging.pip_install
+           COMMAND ${SECTIO_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/python/packaging/pip_install.py
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(packaging.pip_install PROPERTIES LABELS packaging TIMEOUT 600
+                       ENVIRONMENT "SECTIO_CMAKE=${CMAKE_COMMAND}")
 endif()

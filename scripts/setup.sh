@@ -9,6 +9,7 @@ packages=(build-essential cmake ninja-build pkg-config
           clang libclang-rt-14-dev valgrind
           python3 python3-numpy python3-vtk9 python3-matplotlib xvfb xauth
           python3-dev pybind11-dev python3-pytest
+          python3-venv python3-pip python3-setuptools python3-wheel
           libsuitesparse-dev petsc-dev libopenmpi-dev openmpi-bin)
 missing=()
 for p in "${packages[@]}"; do
