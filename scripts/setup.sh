@@ -7,7 +7,7 @@ packages=(build-essential cmake ninja-build pkg-config
           libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev zlib1g-dev
           libgtest-dev libgmock-dev libbenchmark-dev
           clang libclang-rt-14-dev valgrind
-          python3 python3-numpy python3-vtk9 python3-matplotlib xvfb xauth
+          python3 python3-numpy python3-vtk9 python3-matplotlib python3-yaml xvfb xauth
           python3-dev pybind11-dev python3-pytest
           python3-venv python3-pip python3-setuptools python3-wheel
           libsuitesparse-dev petsc-dev libopenmpi-dev openmpi-bin)
