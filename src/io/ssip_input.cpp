@@ -92,6 +92,11 @@ void NodeReader::only(const std::set<std::string>& allowed) const {
 double NodeReader::to_number(const YAML::Node& n, const std::string& k) const {
   try {
     if (!n.IsScalar()) throw YAML::Exception(n.Mark(), "not a scalar");
+    // A quoted scalar is text, as in the model reader: "1e-3" is refused, not read as a number
+    // (Python's YAML 1.1 dump of PyYAML's strings must not pass for numbers here either).
+    if (n.Tag() == "!")
+      throw SsipInputError(line_of(n) ? line_of(n) : line_, key(k),
+                           "expected a finite number, got string \"" + n.Scalar() + "\"");
     const double v = n.as<double>();
     if (!std::isfinite(v)) throw YAML::Exception(n.Mark(), "not finite");
     return v;

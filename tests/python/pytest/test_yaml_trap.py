@@ -86,20 +86,25 @@ def test_a_number_like_string_where_text_belongs_is_accepted():
     assert sectio.Model.from_dict(d).title == "1e5"
 
 
-def test_evaluate_section_dict_reads_such_strings_as_numbers():
-    # The section reader (io/ssip_input) reads a number from any scalar, quoted or not, so
-    # PyYAML's strings give the numbers of the same text read by YAML 1.2: no trap there.
+def test_evaluate_section_dict_refuses_such_strings_with_the_hint():
+    # The section reader (io/ssip_input), like the model reader, takes no number from a
+    # quoted scalar: PyYAML's strings are refused, and the message explains the trap.
     text = """\
 section1: {shape: circle, radius: 0.5}
 section2: {shape: circle, radius: 0.5}
 law: {type: power, k: -1e0, m: 6}
-R21: [0, 1.5e0, 0]
+R21: [0, 1.5, 0]
 resolution: 4
 """
     d = yaml.safe_load(text)
-    assert d["law"]["k"] == "-1e0" and d["R21"][1] == "1.5e0"
-    plain = yaml.safe_load(text.replace("-1e0", "-1.0").replace("1.5e0", "1.5"))
-    assert sectio.evaluate_section(d)["pi"] == sectio.evaluate_section(plain)["pi"]
+    assert d["law"]["k"] == "-1e0"
+    with pytest.raises(sectio.InputError) as info:
+        sectio.evaluate_section(d)
+    assert info.value.key == "law.k" and "YAML 1.1" in str(info.value), str(info.value)
+    assert 'got string "-1e0"' in str(info.value)
+    plain = yaml.safe_load(text.replace("-1e0", "-1.0"))
+    assert sectio.evaluate_section(plain)["pi"] < 0
+    d = plain
     d["resolution"] = "ten"  # a string that is no number is refused, without the hint
     with pytest.raises(sectio.InputError) as info:
         sectio.evaluate_section(d)
