@@ -148,8 +148,8 @@ SavedRun read_saved_run(const std::string& out_dir, const std::string& model_has
       throw std::runtime_error("the restart block has no model_hash, so it cannot be checked "
                                "against the model file; run again without --restart");
     if (r["model_hash"].get<std::string>() != model_hash)
-      throw std::runtime_error("the model (its file, or the --set values) changed since the run "
-                               "that wrote it");
+      throw std::runtime_error("the model (its file, the --set values, or a table or spline file "
+                               "it reads) changed since the run that wrote it");
     std::vector<model::StepRecord> steps;
     if (from_checkpoint) {
       // The first `records` lines: a step appended after the last checkpoint is redone.

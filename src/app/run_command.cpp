@@ -102,7 +102,7 @@ std::string model_fingerprint(const std::string& text, const model::ModelDefinit
       all.append(reinterpret_cast<const char*>(sampled->phi().data()), sizeof(double) * sampled->size());
     }
   }
-  return all.size() == text.size() ? model_fingerprint(text) : model_fingerprint(all);
+  return model_fingerprint(all);  // the text's own fingerprint when it reads no data
 }
 
 OutputClaim claim_output_folder(const model::ModelDefinition& def, const std::string& model_file,

@@ -157,7 +157,7 @@ with tempfile.TemporaryDirectory() as tmp:
     expect(p.returncode == 5, f"spline model, --stop-after-steps 1: exit {p.returncode}: {p.stderr}")
     write_samples(2.0e-3)
     p = run(["run", "spline.yaml", "--out", sp_out, "-q", "--restart"], cwd=spline_dir)
-    expect(p.returncode == 2 and "model" in p.stderr,
+    expect(p.returncode == 2 and "spline file it reads) changed since the run" in p.stderr,
            f"--restart after the spline CSV changed: exit {p.returncode}: {p.stderr}")
     write_samples(1.0e-3)
     p = run(["run", "spline.yaml", "--out", sp_out, "-q", "--restart"], cwd=spline_dir)
