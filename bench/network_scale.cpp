@@ -6,6 +6,8 @@
 //   network_scale (--fibres N [--seed S] [--box Lx,Ly,Lz] [--elements E] | --model FILE)
 //                 [--repeats R] [--no-warmup] [--baseline-triplets]
 //                 [--solvers sparse_lu,umfpack,...|none] [--no-newton] [--label TEXT]
+//                 [--dump PREFIX]  (raw doubles PREFIX.<what>.bin of the residual, K v with
+//                 v_i = sin(i+1), each solution and the state after one Newton iteration)
 //
 // Timed separately, wall-clock medians of R repeats after one warm-up (seconds):
 //   boxes         the interaction's sample-point positions (section kinematics at its rule)
@@ -178,7 +180,15 @@ struct Options {
   std::vector<std::string> solvers{"sparse_lu"};
   bool newton = true;
   bool baseline_triplets = false;
+  std::string dump;  // --dump PREFIX: raw doubles of the results, for a relative comparison
 };
+
+void dump_doubles(const std::string& prefix, const std::string& name, const double* v,
+                  std::size_t n) {
+  if (prefix.empty()) return;
+  std::ofstream f(prefix + "." + name + ".bin", std::ios::binary);
+  f.write(reinterpret_cast<const char*>(v), std::streamsize(n * sizeof(double)));
+}
 
 Options parse(int argc, char** argv) {
   Options o;
@@ -211,6 +221,8 @@ Options parse(int argc, char** argv) {
       g_warmup = false;
     } else if (a == "--baseline-triplets") {
       o.baseline_triplets = true;
+    } else if (a == "--dump") {
+      o.dump = value();
     } else if (a == "--label") {
       o.label = value();
     } else {
@@ -388,6 +400,13 @@ int run(const Options& o) {
   j.num("triplets", inserted).num("nnz", double(k.nonZeros()));
   j.str("hash_residual", bits_hash(f.data(), std::size_t(f.size())));
   j.str("hash_tangent", bits_hash(k.valuePtr(), std::size_t(k.nonZeros())));
+  {
+    Eigen::VectorXd v(k.cols());
+    for (Eigen::Index i = 0; i < v.size(); ++i) v(i) = std::sin(double(i + 1));
+    const Eigen::VectorXd kv = k * v;
+    dump_doubles(o.dump, "residual", f.data(), std::size_t(f.size()));
+    dump_doubles(o.dump, "tangent_times_v", kv.data(), std::size_t(kv.size()));
+  }
   j.num("rss_assembled_mib", peak_rss_mib());
   std::cerr << "partial: " << j.text() << std::endl;  // long runs: what is measured so far
   if (o.baseline_triplets) {
@@ -451,6 +470,7 @@ int run(const Options& o) {
         sj.timed("t_solve", median_time(r, [&] { x = ls->solve(rhs); }));
         sj.num("relative_residual", (k * x - rhs).norm() / rhs.norm());
         sj.str("hash_solution", bits_hash(x.data(), std::size_t(x.size())));
+        dump_doubles(o.dump, "solution_" + name, x.data(), std::size_t(x.size()));
       } else {
         sj.str("error", "factorization failed");
       }
@@ -494,6 +514,7 @@ int run(const Options& o) {
       for (std::size_t n = 0; n < s.x.size(); ++n)
         for (int c = 0; c < 3; ++c) xs.push_back(s.x[n](c));
       j.str("hash_newton_state", bits_hash(xs.data(), xs.size()));
+      dump_doubles(o.dump, "newton_state", xs.data(), xs.size());
     }
     j.str("newton_solver", o.solvers.front());
     j.num("t_newton_assemble_only", t0).num("t_newton_iteration", t1 - t0);
