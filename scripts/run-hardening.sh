@@ -7,7 +7,7 @@
 #       ctest there. One library build serves both: it also carries the coverage
 #       instrumentation (-fsanitize=fuzzer-no-link) the fuzz targets need.
 #   (c) valgrind memcheck (--error-exitcode=1) on `sectio run` of examples/rollup and
-#       examples/elastica.
+#       examples/elastica, with the Release build of scripts/setup.sh (build/).
 # Usage: scripts/run-hardening.sh [fuzz|asan|valgrind ...]   (default: all three)
 # Env: FUZZ_SECONDS, JOBS (default 2), SECTIO_HARDENING_KEEP=1 keeps the fuzz corpus.
 set -euo pipefail
@@ -24,9 +24,10 @@ configure_asan() {
   # interpreter (undefined __asan/__ubsan symbols); the bindings are covered by ctest in
   # the ordinary build, the library they wrap by everything below.
   # No PETSc either: Open MPI under ASan reports its own leaks and uninitialized reads
-  # (noise); the PETSc backend is tested in the ordinary build.
+  # (noise); the PETSc backend is tested in the ordinary build. No tests/examples: its
+  # whole solves run in the normal suite only (see run_asan), building them cost a minute.
   cmake -S "$root" -B "$asan_dir" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DSECTIO_BUILD_BENCHMARKS=OFF \
-    -DSECTIO_BUILD_PYTHON=OFF -DSECTIO_WITH_PETSC=OFF \
+    -DSECTIO_BUILD_PYTHON=OFF -DSECTIO_WITH_PETSC=OFF -DSECTIO_BUILD_EXAMPLE_TESTS=OFF \
     -DCMAKE_CXX_COMPILER=clang++ "-DCMAKE_CXX_FLAGS=$san_flags -fsanitize=fuzzer-no-link" \
     "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" \
     "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=address,undefined" \
@@ -114,12 +115,18 @@ run_asan() {
 }
 
 run_valgrind() {
-  local bdir="$root/build-valgrind"
-  stamp "valgrind: building sectio (-O1 -g) in build-valgrind"
-  cmake -S "$root" -B "$bdir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DSECTIO_BUILD_TESTS=OFF -DSECTIO_BUILD_BENCHMARKS=OFF "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g" \
-    > "$bdir.cmake.log" 2>&1 || { cat "$bdir.cmake.log"; return 1; }
-  ninja -C "$bdir" -j "$jobs" sectio > "$bdir.build.log" 2>&1 || { tail -50 "$bdir.build.log"; return 1; }
+  # The Release build of scripts/setup.sh (build/), not a build of its own: memcheck needs no
+  # debug build to find invalid reads or leaks, and a separate -O1 -g build of the library
+  # cost 5-14 minutes of the test command (docs/hardening.md). Only configured here when
+  # this script runs without setup.sh before it.
+  local bdir="$root/build"
+  if [ ! -f "$bdir/build.ninja" ]; then
+    cmake -S "$root" -B "$bdir" -G Ninja -DCMAKE_BUILD_TYPE=Release > "$bdir.cmake.log" 2>&1 \
+      || { cat "$bdir.cmake.log"; return 1; }
+  fi
+  stamp "valgrind: sectio of the Release build in build/"
+  ninja -C "$bdir" -j "$jobs" sectio > "$root/build-valgrind.build.log" 2>&1 \
+    || { tail -50 "$root/build-valgrind.build.log"; return 1; }
   local out
   out="$(mktemp -d)"
   for ex in rollup/rollup.yaml elastica/elastica.yaml; do

@@ -2,13 +2,18 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One GoogleTest program per test folder (tests/<area>/test_*.cpp -> sectio_tests_<area>),
-# so that areas build and fail independently.
+# so that areas build and fail independently. The worked examples (whole solves) can be left
+# out of a build that never runs them (the sanitized build of scripts/run-hardening.sh).
+option(SECTIO_BUILD_EXAMPLE_TESTS "Build tests/examples (whole nonlinear solves)" ON)
 file(GLOB SECTIO_TEST_AREAS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(area_dir ${SECTIO_TEST_AREAS})
   if(NOT IS_DIRECTORY ${area_dir})
     continue()
   endif()
   get_filename_component(area ${area_dir} NAME)
+  if(area STREQUAL "examples" AND NOT SECTIO_BUILD_EXAMPLE_TESTS)
+    continue()
+  endif()
   file(GLOB area_sources CONFIGURE_DEPENDS ${area_dir}/test_*.cpp)
   if(NOT area_sources)
     continue()
