@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs every build and test dependency from Debian 12's packages (run as root or with
 # sudo available), then configures and builds sectio in Release mode into ./build.
+# libopenblas0-openmp becomes the libblas.so.3 / liblapack.so.3 that UMFPACK and MUMPS call
+# (Debian's alternatives): 3.9x faster factorizations than the reference BLAS on one core
+# and threads that follow OMP_NUM_THREADS (BENCHMARKS.md, "Issue 16.5").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(build-essential cmake ninja-build pkg-config
@@ -10,7 +13,8 @@ packages=(build-essential cmake ninja-build pkg-config
           python3 python3-numpy python3-vtk9 python3-matplotlib python3-yaml xvfb xauth
           python3-dev pybind11-dev python3-pytest
           python3-venv python3-pip python3-setuptools python3-wheel
-          libsuitesparse-dev petsc-dev libopenmpi-dev openmpi-bin)
+          libsuitesparse-dev petsc-dev libopenmpi-dev openmpi-bin
+          libopenblas0-openmp)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

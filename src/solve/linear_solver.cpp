@@ -11,6 +11,9 @@
 #include <new>
 #include <stdexcept>
 
+#include <dlfcn.h>
+#include <omp.h>
+
 #ifdef SECTIO_HAVE_PETSC
 #include "solve/petsc_solver.hpp"
 #endif
@@ -184,7 +187,110 @@ void PetscSettings::validate() const {
        "ksp preonly (no Krylov iterations) needs pc lu (a direct solve)");
 }
 
+namespace {
+
+// OpenBLAS, if it is the BLAS behind libblas.so.3 (Debian's alternatives), found at run
+// time: the project links the generic BLAS, so the symbols may be absent (reference BLAS).
+struct OpenBlas {
+  using Set = void (*)(int);
+  using Get = int (*)();
+  using Config = char* (*)();
+  Set set_threads = nullptr;
+  Get threads = nullptr, parallel = nullptr;  // parallel: 0 serial, 1 pthreads, 2 OpenMP
+  Config config = nullptr;
+  static const OpenBlas& get() {
+    static const OpenBlas b = [] {
+      OpenBlas o;
+      o.set_threads = reinterpret_cast<Set>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+      o.threads = reinterpret_cast<Get>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+      o.parallel = reinterpret_cast<Get>(dlsym(RTLD_DEFAULT, "openblas_get_parallel"));
+      o.config = reinterpret_cast<Config>(dlsym(RTLD_DEFAULT, "openblas_get_config"));
+      return o;
+    }();
+    return b;
+  }
+  // Threads of its own (pthreads build): not steered by omp_set_num_threads.
+  bool own_threads() const { return set_threads && threads && parallel && parallel() == 1; }
+};
+
+// n threads for OpenMP (which OpenBLAS's OpenMP build follows, as does Eigen) and for a
+// pthreads OpenBLAS while in scope.
+class ScopedThreads {
+ public:
+  explicit ScopedThreads(int n) : omp_(omp_get_max_threads()) {
+    omp_set_num_threads(n);
+    const OpenBlas& b = OpenBlas::get();
+    if (b.own_threads()) {
+      blas_ = b.threads();
+      b.set_threads(n);
+    }
+  }
+  ~ScopedThreads() {
+    omp_set_num_threads(omp_);
+    if (blas_ > 0) OpenBlas::get().set_threads(blas_);
+  }
+  ScopedThreads(const ScopedThreads&) = delete;
+  ScopedThreads& operator=(const ScopedThreads&) = delete;
+
+ private:
+  int omp_, blas_ = 0;
+};
+
+// A backend whose factorization and solves run on a fixed number of threads.
+class ThreadCappedSolver final : public LinearSolver {
+ public:
+  ThreadCappedSolver(std::unique_ptr<LinearSolver> inner, int threads)
+      : inner_(std::move(inner)), threads_(threads) {}
+  bool factorize(const Eigen::SparseMatrix<double>& k) override {
+    const ScopedThreads t(threads_);
+    return copy_status(inner_->factorize(k));
+  }
+  bool solve(const Eigen::VectorXd& rhs, Eigen::VectorXd& x, std::string* why) const override {
+    const ScopedThreads t(threads_);
+    return copy_status(inner_->solve(rhs, x, why));
+  }
+  std::string description() const override { return inner_->description(); }
+  bool wants_near_null_space() const override { return inner_->wants_near_null_space(); }
+  void set_near_null_space(const Eigen::MatrixXd& modes) override {
+    inner_->set_near_null_space(modes);
+  }
+
+ private:
+  bool copy_status(bool ok) const {
+    error_ = inner_->last_error();
+    iterations_ = inner_->last_iterations();
+    return ok;
+  }
+  std::unique_ptr<LinearSolver> inner_;
+  int threads_;
+};
+
+std::unique_ptr<LinearSolver> make_backend(const LinearSolverSettings& s) {
+  if (s.name == "sparse_lu") return std::make_unique<SparseLuSolver>();
+  if (s.name == "dense_lu") return std::make_unique<DenseLuSolver>();
+  if (s.name == "umfpack") return std::make_unique<UmfpackSolver>();
+#ifdef SECTIO_HAVE_PETSC
+  if (s.name == "petsc") return petsc::make_solver(s.petsc);
+#endif
+  throw std::logic_error("make_linear_solver: '" + s.name + "' validated but not built");
+}
+
+}  // namespace
+
+std::string blas_description() {
+  const OpenBlas& b = OpenBlas::get();
+  if (!b.config) return "reference or unknown BLAS";
+  std::string d = b.config();
+  if (b.parallel) {
+    const int p = b.parallel();
+    d += p == 2 ? " (OpenMP threads)" : p == 1 ? " (pthreads)" : " (serial)";
+  }
+  return d;
+}
+
 void validate(const LinearSolverSettings& s) {
+  if (s.threads < 0)
+    throw std::invalid_argument("factorization_threads must be >= 0 (0: OpenMP's count)");
   if (s.name == "petsc") {
     if (!have_petsc())
       throw std::invalid_argument(
@@ -200,13 +306,9 @@ void validate(const LinearSolverSettings& s) {
 
 std::unique_ptr<LinearSolver> make_linear_solver(const LinearSolverSettings& s) {
   validate(s);
-  if (s.name == "sparse_lu") return std::make_unique<SparseLuSolver>();
-  if (s.name == "dense_lu") return std::make_unique<DenseLuSolver>();
-  if (s.name == "umfpack") return std::make_unique<UmfpackSolver>();
-#ifdef SECTIO_HAVE_PETSC
-  if (s.name == "petsc") return petsc::make_solver(s.petsc);
-#endif
-  throw std::logic_error("make_linear_solver: '" + s.name + "' validated but not built");
+  std::unique_ptr<LinearSolver> backend = make_backend(s);
+  if (s.threads > 0) return std::make_unique<ThreadCappedSolver>(std::move(backend), s.threads);
+  return backend;
 }
 
 const std::vector<std::string>& linear_solver_names() {

@@ -50,6 +50,12 @@ struct PetscSettings {
 struct LinearSolverSettings {
   std::string name = "umfpack";
   PetscSettings petsc;  // used by name == "petsc"
+  // Threads of the factorization and the solves (solver.factorization_threads): 0 leaves
+  // OpenMP's count (the BLAS under UMFPACK and MUMPS then splits its sums by thread count,
+  // so solutions differ in the last bits between thread counts); 1 (or any n) runs them
+  // on n threads whatever OMP_NUM_THREADS says, so that a whole solve is the same bits for
+  // any thread count, as the assembly always is (issue 16.5).
+  int threads = 0;
   LinearSolverSettings() = default;
   // Implicit on purpose: a backend named alone keeps the defaults of its settings, so
   // `options.linear_solver = "umfpack"` reads as before the settings existed.
@@ -106,8 +112,12 @@ class LinearSolver {
 // PETSc). Throws std::invalid_argument naming the offending setting; "petsc" in a build
 // without PETSc is refused with that said.
 void validate(const LinearSolverSettings& settings);
-// Throws std::invalid_argument as validate() does.
+// Throws std::invalid_argument as validate() does. With settings.threads > 0 the backend
+// is wrapped so that factorize() and solve() run on that many threads.
 std::unique_ptr<LinearSolver> make_linear_solver(const LinearSolverSettings& settings);
+// The BLAS the process runs on ("OpenBLAS 0.3.21 (OpenMP)", "reference or unknown BLAS"),
+// for benchmarks and messages: its kind and threads decide the factorization's speed.
+std::string blas_description();
 // Backend names this build offers, and whether it has PETSc.
 const std::vector<std::string>& linear_solver_names();
 bool have_petsc();

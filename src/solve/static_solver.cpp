@@ -129,6 +129,7 @@ StaticSolverOptions StaticSolverOptions::from(const model::ModelDefinition& d,
 
 LinearSolverSettings linear_solver_settings(const model::SolverDefinition& d) {
   LinearSolverSettings s(d.linear_solver);
+  s.threads = d.factorization_threads;
   const model::SolverDefinition::Petsc& p = d.petsc;
   s.petsc.ksp = p.ksp;
   s.petsc.pc = p.pc;

@@ -65,7 +65,7 @@ loads:
   - {type: line, beam: b, q: [0, 0, -1.0]}
 solver: {load_steps: 7, max_iterations: 30, residual_tolerance: 1.0e-9,
          increment_tolerance: 1.0e-11, max_cutbacks: 4, min_step: 1.0e-5,
-         linear_solver: dense_lu}
+         linear_solver: dense_lu, factorization_threads: 2}
 output: {vtu: false, every: 2, subdivisions: 5}
 )";
 
@@ -174,6 +174,7 @@ TEST(ModelReader, FullFileRoundTripsEveryKey) {
   EXPECT_EQ(m.solver.max_cutbacks, 4);
   EXPECT_EQ(m.solver.min_step, 1e-5);
   EXPECT_EQ(m.solver.linear_solver, "dense_lu");
+  EXPECT_EQ(m.solver.factorization_threads, 2);
   EXPECT_FALSE(m.output.vtu);
   EXPECT_EQ(m.output.every, 2);
   EXPECT_EQ(m.output.subdivisions, 5);
@@ -458,6 +459,10 @@ std::vector<Bad> battery() {
        13, "solver.petsc.pc", "ksp preonly (no Krylov iterations) needs pc lu"},
       {"petsc_not_a_mapping", model_with("", "solver:\n  linear_solver: petsc\n  petsc: gamg\n"),
        11, "solver.petsc", "expected a mapping, got gamg"},
+      {"factorization_threads_negative", model_with("", "solver: {factorization_threads: -1}\n"),
+       9, "solver.factorization_threads", "expected an integer in 0..1024, got -1"},
+      {"factorization_threads_word", model_with("", "solver:\n  factorization_threads: all\n"),
+       10, "solver.factorization_threads", "expected an integer, got all"},
   };
   if (!sectio::solve::have_petsc())
     petsc = {{"petsc_not_in_this_build",

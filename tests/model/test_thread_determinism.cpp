@@ -167,6 +167,9 @@ TEST_F(ThreadDeterminism, StaticSolveSameBitsFor1And2Threads) {
   const model::BeamModel m(d);
   solve::StaticSolverOptions o = solve::StaticSolverOptions::from(d.solver);
   o.stop_after_steps = 3;  // 3 of the example's 10 load steps (3 % stretch)
+  // The factorization on one thread whatever OMP_NUM_THREADS says (solver.
+  // factorization_threads: 1): a threaded BLAS splits its sums by thread count.
+  o.linear_solver.threads = 1;
   auto run = [&](int threads) {
     omp_set_num_threads(threads);
     std::ostringstream log;
@@ -199,6 +202,38 @@ TEST_F(ThreadDeterminism, StaticSolveSameBitsFor1And2Threads) {
   for (std::size_t n = 0; n < a.state.x.size(); ++n)
     moved = std::max(moved, (a.state.x[n] - m.reference_positions()[n]).norm());
   EXPECT_GT(moved, 1e-3);
+}
+
+// With the factorization on OpenMP's threads (the default, factorization_threads: 0) the
+// BLAS may split its sums by thread count (OpenBLAS does): the runs then differ, but only
+// at round-off, and the assembly itself keeps its bits (the tests above).
+TEST_F(ThreadDeterminism, StaticSolveOnThreadedFactorizationDiffersOnlyAtRoundOff) {
+  model::ModelDefinition d = network();
+  const model::BeamModel m(d);
+  solve::StaticSolverOptions o = solve::StaticSolverOptions::from(d.solver);
+  o.stop_after_steps = 3;
+  ASSERT_EQ(o.linear_solver.threads, 0);
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    std::ostringstream log;
+    return solve::solve_static(m, o, log);
+  };
+  const solve::StaticSolution a = run(1), b = run(2);
+  omp_set_num_threads(omp_get_num_procs());
+  ASSERT_EQ(a.result.steps.size(), 3u);
+  ASSERT_EQ(b.result.steps.size(), 3u);
+  double scale = 0, diff = 0;
+  for (std::size_t n = 0; n < a.state.x.size(); ++n) {
+    const Eigen::Vector3d u = a.state.x[n] - m.reference_positions()[n];
+    scale = std::max(scale, u.norm());
+    diff = std::max(diff, (a.state.x[n] - b.state.x[n]).norm());
+  }
+  EXPECT_GT(scale, 1e-3);
+  // Both runs converged to |R| <= 1e-8 |F|: the states agree far below that.
+  EXPECT_LT(diff, 1e-9 * scale) << "displacements of the 1- and 2-thread runs";
+  for (std::size_t k = 0; k < 3; ++k)
+    EXPECT_NEAR(a.result.steps[k].energy, b.result.steps[k].energy,
+                1e-9 * std::abs(a.result.steps[k].energy));
 }
 
 }  // namespace
