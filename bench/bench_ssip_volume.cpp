@@ -20,7 +20,9 @@
 //   SSIP table:    ns^2 section pairs of TabulatedLaw (B-spline over 4 invariants, built once)
 //   SSIP closed:   ns^2 section pairs of DiskLargeSeparationLaw / DiskSmallGapVdwLaw
 // Every SSIP evaluation includes relative_coordinates (Spurrier log), as in a beam code, and
-// the law's gradient (SsipLaw has no value-only entry point); the six-fold sum is value only.
+// asks the law for its value only (Order::value); the six-fold sum is value only.
+// BM_MolecularLaw{Reference,Kernel}, BM_SectionPairInline: issue 16.1, cost per molecule pair
+// of one section pair (see BENCHMARKS.md "Issue 16.1").
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -132,7 +134,7 @@ double ssip_energy(const SsipLaw& law, const Config& c, const Stations& s) {
     for (std::size_t j = 0; j < s.r2.size(); ++j) {
       const RelativeCoordinates q = relative_coordinates(s.r1[i], c.f1.Lambda, s.r2[j], c.f2.Lambda);
       if (q.R21.norm() > cut) continue;
-      e += s.w[i] * s.w[j] * law.evaluate(q.R21, q.Psi21, false).pi;
+      e += s.w[i] * s.w[j] * law.evaluate(q.R21, q.Psi21, Order::value).pi;
     }
   return e;
 }
@@ -320,6 +322,9 @@ static void BM_SixFold(benchmark::State& st) {
   const Cloud a = volume_cloud(c.f1, nc, ns), b = volume_cloud(c.f2, nc, ns);
   for (auto _ : st) benchmark::DoNotOptimize(sixfold(a, b));
   st.counters["pairs"] = static_cast<double>(a.x.size() * b.x.size());
+  st.counters["per_pair"] = benchmark::Counter(
+      static_cast<double>(a.x.size() * b.x.size()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_SixFold)->Args({0, 3, 16})->Args({0, 5, 24})->Args({1, 3, 24})->Unit(benchmark::kMillisecond);
 
@@ -346,6 +351,64 @@ static void BM_SsipClosedFormLargeSeparation(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(ssip_energy(law, c, s));
 }
 BENCHMARK(BM_SsipClosedFormLargeSeparation)->Args({2, 12})->Args({0, 16})->Unit(benchmark::kMicrosecond);
+
+// ---------------------------------------------------------------------------------------------
+// Issue 16.1: one molecular law evaluation (one section pair) per iteration, per molecule
+// pair, the previous implementation (evaluate_reference: per-point 3x3 products, AD rotation
+// derivatives) against the kernel, at the three orders. Args (nc, order 0/1/2 = value,
+// gradient, hessian). Section pair of the crossed configuration: R21 = (0.3, -0.2, 3),
+// Psi21 = (0, 0, pi/2) + a small tilt, disks R = 1, vdW.
+namespace {
+const Vec3 kR21(0.3, -0.2, 3.0), kPsi21(0.05, -0.1, std::numbers::pi / 2);
+void law_counters(benchmark::State& st, const MolecularLaw& law) {
+  st.counters["per_pair"] = benchmark::Counter(
+      static_cast<double>(law.pair_count()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  st.counters["pairs"] = static_cast<double>(law.pair_count());
+}
+}  // namespace
+
+static void BM_MolecularLawReference(benchmark::State& st) {
+  const MolecularLaw law(disk(), disk(), vdw(), static_cast<int>(st.range(0)));
+  const bool hessian = st.range(1) == 2;
+  for (auto _ : st) benchmark::DoNotOptimize(law.evaluate_reference(kR21, kPsi21, hessian));
+  law_counters(st, law);
+}
+BENCHMARK(BM_MolecularLawReference)
+    ->ArgsProduct({{2, 4, 8}, {1, 2}})
+    ->Unit(benchmark::kMicrosecond);
+
+static void BM_MolecularLawKernel(benchmark::State& st) {
+  const MolecularLaw law(disk(), disk(), vdw(), static_cast<int>(st.range(0)));
+  const Order order = st.range(1) == 0 ? Order::value
+                      : st.range(1) == 1 ? Order::gradient
+                                         : Order::hessian;
+  for (auto _ : st) benchmark::DoNotOptimize(law.evaluate(kR21, kPsi21, order));
+  law_counters(st, law);
+}
+BENCHMARK(BM_MolecularLawKernel)
+    ->ArgsProduct({{2, 4, 8}, {0, 1, 2}})
+    ->Unit(benchmark::kMicrosecond);
+
+// The same section pair's molecule pairs by the inline loop of the six-fold sum (value only).
+static void BM_SectionPairInline(benchmark::State& st) {
+  const int nc = static_cast<int>(st.range(0));
+  const section::Quadrature q = section::make_quadrature(disk(), nc);
+  Cloud a, b;
+  const Mat3 L2 = so3::exp<double>(kPsi21);
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    const Vec3 xi(0.0, q.points[k](0), q.points[k](1));
+    a.x.push_back(xi);
+    a.w.push_back(q.weights[k] * q.densities[k]);
+    b.x.push_back(kR21 + L2 * xi);
+    b.w.push_back(q.weights[k] * q.densities[k]);
+  }
+  for (auto _ : st) benchmark::DoNotOptimize(sixfold(a, b));
+  st.counters["per_pair"] = benchmark::Counter(
+      static_cast<double>(a.x.size() * b.x.size()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_SectionPairInline)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMicrosecond);
 
 int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i)

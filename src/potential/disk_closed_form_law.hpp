@@ -66,6 +66,7 @@ class DiskLargeSeparationLaw : public SsipLaw {
                                               const section::CrossSection& s2,
                                               const MoleculePotential& phi, int terms = 2);
   std::string name() const override { return "disk_large_separation"; }
+  using SsipLaw::evaluate;
   LawValue evaluate(const Vec3& R21, const Vec3& Psi21, bool want_hessian) const override;
 
  private:
@@ -112,6 +113,7 @@ class DiskSmallGapLaw : public SsipLaw {
   static double gamma_factor(double m);  // C_m above
   std::string name() const override { return "disk_small_gap"; }
   // Depends on d = |R21| only (orientation effects are outside its range of validity).
+  using SsipLaw::evaluate;
   LawValue evaluate(const Vec3& R21, const Vec3& Psi21, bool want_hessian) const override;
 
   using GapValue = GapPowerSum::Value;  // pi and its first two derivatives in g (or in d)

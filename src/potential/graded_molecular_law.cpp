@@ -103,9 +103,18 @@ MolecularLaw GradedMolecularLaw::frozen(const Vec3& R21, const Vec3& Psi21) cons
 
 LawValue GradedMolecularLaw::evaluate(const Vec3& R21, const Vec3& Psi21,
                                       bool want_hessian) const {
-  const Selection s = select(R21, Psi21, want_hessian);
-  if (s.estimated) return s.value;
-  return s.law->evaluate(R21, Psi21, want_hessian);
+  return evaluate(R21, Psi21, want_hessian ? Order::hessian : Order::gradient);
+}
+
+LawValue GradedMolecularLaw::evaluate(const Vec3& R21, const Vec3& Psi21, Order order) const {
+  const Selection s = select(R21, Psi21, order == Order::hessian);
+  if (s.estimated) {
+    if (order != Order::value) return s.value;
+    LawValue v;
+    v.pi = s.value.pi;
+    return v;
+  }
+  return s.law->evaluate(R21, Psi21, order);
 }
 
 }  // namespace sectio::potential

@@ -37,7 +37,11 @@ class GradedMolecularLaw : public SsipLaw {
                      GradedQuadratureOptions options = {});
 
   std::string name() const override { return "molecular_graded"; }
+  using SsipLaw::evaluate;
   LawValue evaluate(const Vec3& R21, const Vec3& Psi21, bool want_hessian) const override;
+  // Order::value still selects the order a posteriori (that needs the gradients of two
+  // orders) unless the order is fixed; then only the value is computed.
+  LawValue evaluate(const Vec3& R21, const Vec3& Psi21, Order order) const override;
 
   // The molecular law with both rules built (and frozen) for this configuration.
   MolecularLaw frozen(const Vec3& R21, const Vec3& Psi21) const;

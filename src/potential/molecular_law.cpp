@@ -2,9 +2,237 @@
 
 #include <unsupported/Eigen/AutoDiff>
 
+#include <cmath>
+#include <cstring>
+#include <type_traits>
+
 #include "so3/so3.hpp"
 
 namespace sectio::potential {
+
+void rodrigues_series(double s, int offset, int terms, double& f, double& df, double& d2f) {
+  // f(s) = sum_k (-1)^k s^k / (2k + offset)!, f' and f'' term by term (no division by s).
+  f = df = d2f = 0;
+  double fact = 1;
+  for (int i = 2; i <= offset; ++i) fact *= i;
+  double p0 = 1, p1 = 0, p2 = 0;  // s^k, s^(k-1), s^(k-2)
+  for (int k = 0; k < terms; ++k) {
+    const double c = ((k % 2) ? -1.0 : 1.0) / fact;
+    f += c * p0;
+    df += c * k * p1;
+    d2f += c * k * (k - 1) * p2;
+    p2 = p1;
+    p1 = p0;
+    p0 *= s;
+    fact *= (2.0 * k + offset + 1) * (2.0 * k + offset + 2);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The kernel (issue 16.1). With X_ij = b_j - xi1_i, b_j = R21 + Lambda21 xi2_j (eq. 31),
+// g = Phi'/x, h = (Phi'' - Phi'/x)/x^2 and K_j = sum_i w_i (g_i I + h_i X X^T):
+//   pi        = sum_j W_j sum_i w_i Phi_i
+//   d/dR21    = G0,                    G_k = sum_j W_j a_k(j) s0_j,  s0_j = sum_i w_i g_i X_ij
+//   d/dPsi21  = J2^T G2 + J3^T G3,     J_k = d(Lambda e_k)/dPsi,  a_1 = 1, a_2, a_3 = xi2_j
+//   HRR = K[1],  HRPsi = K[2] J2 + K[3] J3,           K[p] = sum_j W_j p(j) K_j
+//   HPsiPsi = sum_{k,l} J_k^T K[a_k a_l] J_l + d^2(G2 . Lambda e2)/dPsi^2
+//                                             + d^2(G3 . Lambda e3)/dPsi^2
+// so the double loop accumulates only scalars and the moments s0_j, K_j (X_1 = b_1 is the
+// same for all i, because xi1 = (0, y, z)); the rotation enters once per section pair,
+// through Rodrigues' formula Lambda e = e + c1 Psi x e + c2 Psi x (Psi x e) with
+// c1 = sin t/t, c2 = (1 - cos t)/t^2 as functions of Psi.Psi, differentiated by hand.
+// The inner loop works on blocks of kLanes section-1 points (GCC vector extensions: SSE2
+// pairs by default, AVX2 in the target clone), accumulating per lane in a fixed order, so
+// the result does not depend on the machine's thread count or scheduling.
+// The block type is wider than SSE2's registers: GCC warns that such a value would be passed
+// differently with AVX; these functions have internal linkage (to the end of the file, where
+// GCC reports the instantiations).
+#pragma GCC diagnostic ignored "-Wpsabi"
+namespace {
+
+constexpr std::size_t kLanes = 4;
+using V = double __attribute__((vector_size(kLanes * sizeof(double))));
+
+inline V load(const double* p) {
+  V v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline V splat(double x) { return V{} + x; }
+inline double lane_sum(V v) { return (v[0] + v[1]) + (v[2] + v[3]); }
+
+// Phi, g, h of a block of squared distances s.
+struct PowerRadial {  // k x^-m, integer m in 1..24
+  double k;
+  int m;
+  void operator()(V s, std::size_t, V& phi, V& g, V& h) const {
+    const V inv = 1.0 / s;
+    V q = splat(1.0), b = inv;
+    for (int e = m >> 1; e > 0; e >>= 1, b *= b)
+      if (e & 1) q *= b;
+    if (m & 1) {
+      V r{};
+      for (std::size_t l = 0; l < kLanes; ++l) r[l] = std::sqrt(s[l]);
+      q = q / r;
+    }
+    phi = k * q;
+    g = (-m * inv) * phi;           // Phi'/x = -m Phi / s
+    h = (m * (m + 2.0)) * (inv * inv) * phi;  // m (m + 2) Phi / s^2
+  }
+};
+struct LennardJonesRadial {  // 4 eps ((sigma/x)^12 - (sigma/x)^6)
+  double eps4, sigma2;
+  void operator()(V s, std::size_t, V& phi, V& g, V& h) const {
+    const V inv = 1.0 / s, s2 = sigma2 * inv, s6 = s2 * s2 * s2, s12 = s6 * s6;
+    phi = eps4 * (s12 - s6);
+    g = (eps4 * inv) * (6.0 * s6 - 12.0 * s12);
+    h = (eps4 * inv * inv) * (168.0 * s12 - 48.0 * s6);
+  }
+};
+// Below s_reg the quadratic continuation of MoleculePotential (molecule_potential.hpp).
+template <class Raw>
+struct RegularizedRadial {
+  Raw raw;
+  double s_reg, P0, P1, P2;
+  void operator()(V s, std::size_t i, V& phi, V& g, V& h) const {
+    raw(s, i, phi, g, h);
+    const V ds = s - s_reg;
+    const auto in = s < s_reg;
+    phi = in ? P0 + ds * (P1 + (0.5 * P2) * ds) : phi;
+    g = in ? 2.0 * (P1 + P2 * ds) : g;
+    h = in ? splat(4.0 * P2) : h;
+  }
+};
+// Any other potential (several terms, Debye, soft exponential, formula, spline): evaluated
+// point by point before the block loop (fill), read back here.
+struct BufferedRadial {
+  const double *phi, *g, *h;
+  void operator()(V, std::size_t i, V& p, V& gg, V& hh) const {
+    p = load(phi + i);
+    gg = load(g + i);
+    hh = load(h + i);
+  }
+};
+
+struct Moments {
+  double pi = 0;
+  Vec3 G[3] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};  // weights 1, a2, a3
+  // sum_j W_j p(j) K_j for p = 1, a2, a3, a2^2, a2 a3, a3^2; (xx, xy, xz, yy, yz, zz)
+  double K[6][6] = {};
+};
+
+struct Points {
+  std::size_t n1p, n2;
+  const double *y1, *z1, *w1, *a2, *a3, *w2;
+};
+
+template <Order O, class Radial, class Fill>
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void accumulate(const Points& p, const Vec3& R, const Vec3& c2, const Vec3& c3,
+                const Radial& radial, const Fill& fill, Moments& m) {
+  for (std::size_t j = 0; j < p.n2; ++j) {
+    const double a2 = p.a2[j], a3 = p.a3[j];
+    const Vec3 b = R + a2 * c2 + a3 * c3;
+    fill(b);
+    const V by = splat(b.y()), bz = splat(b.z()), bx2 = splat(b.x() * b.x());
+    V sphi{}, sg{}, sgy{}, sgz{}, sh{}, shy{}, shz{}, shyy{}, shyz{}, shzz{};
+    for (std::size_t i = 0; i < p.n1p; i += kLanes) {
+      const V Y = by - load(p.y1 + i), Z = bz - load(p.z1 + i), w = load(p.w1 + i);
+      const V s = bx2 + Y * Y + Z * Z;
+      V phi, g, h;
+      radial(s, i, phi, g, h);
+      sphi += w * phi;
+      if constexpr (O != Order::value) {
+        const V wg = w * g;
+        sg += wg;
+        sgy += wg * Y;
+        sgz += wg * Z;
+      }
+      if constexpr (O == Order::hessian) {
+        const V wh = w * h, hy = wh * Y, hz = wh * Z;
+        sh += wh;
+        shy += hy;
+        shz += hz;
+        shyy += hy * Y;
+        shyz += hy * Z;
+        shzz += hz * Z;
+      }
+    }
+    const double W = p.w2[j];
+    m.pi += W * lane_sum(sphi);
+    if constexpr (O != Order::value) {
+      const double g0 = lane_sum(sg);
+      const Vec3 s0(b.x() * g0, lane_sum(sgy), lane_sum(sgz));
+      m.G[0] += W * s0;
+      m.G[1] += (W * a2) * s0;
+      m.G[2] += (W * a3) * s0;
+      if constexpr (O == Order::hessian) {
+        const double h0 = lane_sum(sh), hy = lane_sum(shy), hz = lane_sum(shz);
+        const double K[6] = {b.x() * b.x() * h0 + g0, b.x() * hy, b.x() * hz,
+                             lane_sum(shyy) + g0, lane_sum(shyz), lane_sum(shzz) + g0};
+        const double f[6] = {W, W * a2, W * a3, W * a2 * a2, W * a2 * a3, W * a3 * a3};
+        for (int q = 0; q < 6; ++q)
+          for (int e = 0; e < 6; ++e) m.K[q][e] += f[q] * K[e];
+      }
+    }
+  }
+}
+
+Mat3 symmetric(const double* k) {
+  Mat3 M;
+  M << k[0], k[1], k[2], k[1], k[3], k[4], k[2], k[4], k[5];
+  return M;
+}
+
+// c1 = sin t/t, c2 = (1 - cos t)/t^2 and their first two derivatives in s = Psi.Psi.
+struct Rodrigues {
+  double c1, dc1, d2c1, c2, dc2, d2c2;
+};
+Rodrigues rodrigues(double s) {
+  Rodrigues r;
+  if (s < 10.0) {  // |Psi| <= pi (Spurrier) and a margin: the series, no division by s
+    rodrigues_series(s, 1, 22, r.c1, r.dc1, r.d2c1);
+    rodrigues_series(s, 2, 22, r.c2, r.dc2, r.d2c2);
+  } else {
+    const double t = std::sqrt(s), sn = std::sin(t), cs = std::cos(t);
+    r.c1 = sn / t;
+    r.c2 = (1.0 - cs) / s;
+    r.dc1 = (cs - r.c1) / (2.0 * s);              // from 2 s c1' = cos t - c1
+    r.d2c1 = (-0.5 * r.c1 - 3.0 * r.dc1) / (2.0 * s);
+    r.dc2 = (0.5 * r.c1 - r.c2) / s;              // from s c2' = c1/2 - c2
+    r.d2c2 = (0.5 * r.dc1 - 2.0 * r.dc2) / s;
+  }
+  return r;
+}
+
+// Lambda e, its Jacobian d(Lambda e)/dPsi, and the Hessian of G . Lambda(Psi) e.
+Vec3 rotated(const Rodrigues& r, const Vec3& P, const Vec3& e) {
+  return e + r.c1 * P.cross(e) + r.c2 * (P * P.dot(e) - P.squaredNorm() * e);
+}
+Mat3 rotated_jacobian(const Rodrigues& r, const Vec3& P, const Vec3& e) {
+  const double pe = P.dot(e), s = P.squaredNorm();
+  const Vec3 u = P.cross(e), v = P * pe - s * e;
+  return -r.c1 * so3::skew<double>(e) + (2.0 * r.dc1) * u * P.transpose() +
+         r.c2 * (P * e.transpose() + pe * Mat3::Identity() - 2.0 * e * P.transpose()) +
+         (2.0 * r.dc2) * v * P.transpose();
+}
+Mat3 rotated_curvature(const Rodrigues& r, const Vec3& P, const Vec3& e, const Vec3& G) {
+  // f = G.e + c1 A + c2 B, A = P . (e x G), B = (G.P)(P.e) - s (G.e), s = P.P
+  const Vec3 u = e.cross(G);
+  const double A = P.dot(u), ge = G.dot(e), s = P.squaredNorm();
+  const double B = G.dot(P) * P.dot(e) - s * ge;
+  const Vec3 dB = G * P.dot(e) + e * G.dot(P) - (2.0 * ge) * P;
+  const Mat3 PP = P * P.transpose(), I = Mat3::Identity();
+  return A * (4.0 * r.d2c1 * PP + 2.0 * r.dc1 * I) +
+         (2.0 * r.dc1) * (P * u.transpose() + u * P.transpose()) +
+         B * (4.0 * r.d2c2 * PP + 2.0 * r.dc2 * I) +
+         (2.0 * r.dc2) * (P * dB.transpose() + dB * P.transpose()) +
+         r.c2 * (G * e.transpose() + e * G.transpose() - (2.0 * ge) * I);
+}
+
+}  // namespace
 
 RotationDerivatives rotation_derivatives(const Vec3& Psi, bool want_second) {
   RotationDerivatives d;
@@ -46,6 +274,38 @@ MolecularLaw::MolecularLaw(const section::Quadrature& q1, const section::Quadrat
   for (std::size_t j = 0; j < q2.size(); ++j) {
     xi2_.push_back(q2.points[j]);
     w2_.push_back(q2.weights[j] * q2.densities[j]);
+    a2_.push_back(q2.points[j].x());
+    a3_.push_back(q2.points[j].y());
+  }
+  // Section 1 as structure of arrays, padded to whole blocks of the kernel with points of
+  // weight 0 far away (s ~ 1e200: every closed-form radial function is finite and ~0 there,
+  // and w = 0 makes their terms exactly 0).
+  const std::size_t n1 = xi1_.size(), padded = (n1 + kLanes - 1) / kLanes * kLanes;
+  y1_.assign(padded, 1e100);
+  z1_.assign(padded, 1e100);
+  w1_.resize(padded, 0.0);
+  for (std::size_t i = 0; i < n1; ++i) {
+    y1_[i] = xi1_[i].y();
+    z1_[i] = xi1_[i].z();
+  }
+  choose_radial();
+}
+
+void MolecularLaw::choose_radial() {
+  radial_ = Radial::general;
+  const auto& t = phi_.terms();
+  if (t.size() != 1) return;
+  if (t[0].kind == PotentialTerm::Kind::Power) {
+    const int mi = static_cast<int>(t[0].m);
+    if (mi == t[0].m && mi >= 1 && mi <= 24) {
+      radial_ = Radial::power;
+      power_m_ = mi;
+      power_k_ = t[0].k;
+    }
+  } else if (t[0].kind == PotentialTerm::Kind::LennardJones) {
+    radial_ = Radial::lennard_jones;
+    lj_eps4_ = 4.0 * t[0].epsilon;
+    lj_sigma2_ = t[0].sigma * t[0].sigma;
   }
 }
 
@@ -55,6 +315,82 @@ MolecularLaw::MolecularLaw(const section::CrossSection& s1, const section::Cross
                    std::move(phi)) {}
 
 LawValue MolecularLaw::evaluate(const Vec3& R21, const Vec3& Psi21, bool want_hessian) const {
+  return evaluate(R21, Psi21, want_hessian ? Order::hessian : Order::gradient);
+}
+
+LawValue MolecularLaw::evaluate(const Vec3& R21, const Vec3& Psi21, Order order) const {
+  const Rodrigues rod = rodrigues(Psi21.squaredNorm());
+  const Vec3 e2 = Vec3::UnitY(), e3 = Vec3::UnitZ();
+  const Vec3 c2 = rotated(rod, Psi21, e2), c3 = rotated(rod, Psi21, e3);
+  const Points pts{y1_.size(), a2_.size(), y1_.data(), z1_.data(), w1_.data(),
+                   a2_.data(),  a3_.data(), w2_.data()};
+  Moments m;
+  auto run = [&](const auto& radial, const auto& fill) {
+    using R = std::decay_t<decltype(radial)>;
+    using F = std::decay_t<decltype(fill)>;
+    switch (order) {
+      case Order::value: accumulate<Order::value, R, F>(pts, R21, c2, c3, radial, fill, m); break;
+      case Order::gradient:
+        accumulate<Order::gradient, R, F>(pts, R21, c2, c3, radial, fill, m);
+        break;
+      case Order::hessian:
+        accumulate<Order::hessian, R, F>(pts, R21, c2, c3, radial, fill, m);
+        break;
+    }
+  };
+  const auto no_fill = [](const Vec3&) {};
+  auto closed = [&](const auto& raw) {
+    if (phi_.regularization() > 0) {
+      const double xr = phi_.regularization();
+      const PhiValue r = phi_.raw(xr);  // as MoleculePotential::set_regularization
+      using Raw = std::decay_t<decltype(raw)>;
+      run(RegularizedRadial<Raw>{raw, xr * xr, r.phi, 0.5 * r.g, 0.25 * r.h}, no_fill);
+    } else {
+      run(raw, no_fill);
+    }
+  };
+  if (radial_ == Radial::power) {
+    closed(PowerRadial{power_k_, power_m_});
+  } else if (radial_ == Radial::lennard_jones) {
+    closed(LennardJonesRadial{lj_eps4_, lj_sigma2_});
+  } else {
+    const std::size_t n1 = xi1_.size(), n1p = y1_.size();
+    std::vector<double> buf(3 * n1p, 0.0);  // phi, g, h; the padding stays 0
+    double *phi = buf.data(), *g = phi + n1p, *h = g + n1p;
+    const auto fill = [&](const Vec3& b) {
+      for (std::size_t i = 0; i < n1; ++i) {
+        const double dy = b.y() - y1_[i], dz = b.z() - z1_[i];
+        const PhiValue v = phi_.evaluate_squared(b.x() * b.x() + dy * dy + dz * dz);
+        phi[i] = v.phi;
+        g[i] = v.g;
+        h[i] = v.h;
+      }
+    };
+    run(BufferedRadial{phi, g, h}, fill);
+  }
+
+  LawValue out;
+  out.pi = m.pi;
+  if (order == Order::value) return out;
+  const Mat3 J2 = rotated_jacobian(rod, Psi21, e2), J3 = rotated_jacobian(rod, Psi21, e3);
+  out.gradient << m.G[0], J2.transpose() * m.G[1] + J3.transpose() * m.G[2];
+  if (order != Order::hessian) return out;
+  const Mat3 K1 = symmetric(m.K[0]), K2 = symmetric(m.K[1]), K3 = symmetric(m.K[2]);
+  const Mat3 K22 = symmetric(m.K[3]), K23 = symmetric(m.K[4]), K33 = symmetric(m.K[5]);
+  const Mat3 HRP = K2 * J2 + K3 * J3;
+  const Mat3 cross = J2.transpose() * K23 * J3;
+  const Mat3 HPP = J2.transpose() * K22 * J2 + cross + cross.transpose() +
+                   J3.transpose() * K33 * J3 + rotated_curvature(rod, Psi21, e2, m.G[1]) +
+                   rotated_curvature(rod, Psi21, e3, m.G[2]);
+  out.hessian.block<3, 3>(0, 0) = K1;
+  out.hessian.block<3, 3>(0, 3) = HRP;
+  out.hessian.block<3, 3>(3, 0) = HRP.transpose();
+  out.hessian.block<3, 3>(3, 3) = 0.5 * (HPP + HPP.transpose());
+  return out;
+}
+
+LawValue MolecularLaw::evaluate_reference(const Vec3& R21, const Vec3& Psi21,
+                                          bool want_hessian) const {
   const RotationDerivatives rd = rotation_derivatives(Psi21, want_hessian);
   LawValue out;
   Vec3 gR = Vec3::Zero(), gP = Vec3::Zero();
@@ -71,7 +407,7 @@ LawValue MolecularLaw::evaluate(const Vec3& R21, const Vec3& Psi21, bool want_he
     for (std::size_t i = 0; i < n1; ++i) {
       const Vec3 X = base - xi1_[i];
       const PhiValue v = phi_.evaluate_squared(X.squaredNorm());
-      const double w = w1_[i];
+      const double w = w1_[i];  // (padded beyond n1; the loop stops at n1)
       sphi += w * v.phi;
       s0 += (w * v.g) * X;
       if (want_hessian) {
@@ -190,20 +526,8 @@ Jet3 jet_axis2(const Vec3& Psi) {
   const Jet3 p = {Jet::variable(3, Psi(0)), Jet::variable(4, Psi(1)), Jet::variable(5, Psi(2))};
   const Jet s = dot(p, p);
   auto series = [&](int offset) {
-    // f(s) = sum_k (-1)^k s^k / (2k + offset)!, f' and f'' term by term (no division by s).
-    double f = 0, df = 0, d2f = 0, fact = 1;
-    for (int i = 2; i <= offset; ++i) fact *= i;
-    double p0 = 1, p1 = 0, p2 = 0;  // s^k, s^(k-1), s^(k-2)
-    for (int k = 0; k < 40; ++k) {
-      const double c = ((k % 2) ? -1.0 : 1.0) / fact;
-      f += c * p0;
-      df += c * k * p1;
-      d2f += c * k * (k - 1) * p2;
-      p2 = p1;
-      p1 = p0;
-      p0 *= s.v;
-      fact *= (2.0 * k + offset + 1) * (2.0 * k + offset + 2);
-    }
+    double f, df, d2f;
+    rodrigues_series(s.v, offset, 40, f, df, d2f);
     return compose(s, f, df, d2f);
   };
   const Jet c1 = series(1), c2 = series(2);

@@ -25,6 +25,10 @@ struct RotationDerivatives {
 };
 RotationDerivatives rotation_derivatives(const Vec3& Psi, bool want_second);
 
+// The Rodrigues coefficients as series in s = Psi.Psi: f(s) = sum_k (-1)^k s^k/(2k+offset)!
+// (offset 1: sin t/t, offset 2: (1 - cos t)/t^2) and f', f'', summed over `terms` terms.
+void rodrigues_series(double s, int offset, int terms, double& f, double& df, double& d2f);
+
 struct DirectForces {
   double pi = 0;
   Vec3 f1 = Vec3::Zero(), m1 = Vec3::Zero(), f2 = Vec3::Zero(), m2 = Vec3::Zero();
@@ -38,7 +42,12 @@ class MolecularLaw : public SsipLaw {
                MoleculePotential phi, int order);
 
   std::string name() const override { return "molecular"; }
+  // The kernel (issue 16.1): evaluate(bool) == evaluate(bool ? hessian : gradient).
   LawValue evaluate(const Vec3& R21, const Vec3& Psi21, bool want_hessian) const override;
+  LawValue evaluate(const Vec3& R21, const Vec3& Psi21, Order order) const override;
+  // The previous implementation (per-point 3x3 products, rotation second derivatives by
+  // forward AD), kept as the reference the kernel is tested and benchmarked against.
+  LawValue evaluate_reference(const Vec3& R21, const Vec3& Psi21, bool want_hessian) const;
 
   // Direct integrals (eqs. 41, 42) in the spatial frame: f2 = sum W dPhi/dx21,
   // m2 = sum W (Lambda2 xi2) x dPhi/dx21, f1 = -f2, m1 = -sum W (Lambda1 xi1) x dPhi/dx21.
@@ -52,7 +61,16 @@ class MolecularLaw : public SsipLaw {
   std::vector<Vec3> xi1_;        // (0, xi2, xi3) of section 1
   std::vector<Eigen::Vector2d> xi2_;
   std::vector<double> w1_, w2_;  // weight * density
+  // The same points as structure of arrays for the kernel: section 1 (y1, z1, w1),
+  // section 2 (a2, a3, w2) (xi = (0, y, z)).
+  std::vector<double> y1_, z1_, a2_, a3_;
   MoleculePotential phi_;
+  // Closed-form radial function in s = x^2 chosen once from phi_ (power law with integer
+  // exponent, Lennard-Jones), else the potential's own evaluate_squared in a batch.
+  enum class Radial { power, lennard_jones, general } radial_ = Radial::general;
+  int power_m_ = 0;
+  double power_k_ = 0, lj_eps4_ = 0, lj_sigma2_ = 0;
+  void choose_radial();
 };
 
 }  // namespace sectio::potential

@@ -20,6 +20,7 @@ class QuadraticLaw : public SsipLaw {
   QuadraticLaw(const Mat3& C_R, const Mat3& C_Psi, const Vec3& R0 = Vec3::Zero(),
                const Vec3& Psi0 = Vec3::Zero());
   std::string name() const override { return "quadratic"; }
+  using SsipLaw::evaluate;
   LawValue evaluate(const Vec3& R21, const Vec3& Psi21, bool want_hessian) const override;
 
   const Mat3& C_R() const { return C_R_; }
@@ -51,6 +52,7 @@ class LagrangeLaw : public SsipLaw {
   LagrangeLaw(const Vec3& lambda_R, const Vec3& lambda_Psi, const Vec3& R0 = Vec3::Zero(),
               const Vec3& Psi0 = Vec3::Zero());
   std::string name() const override { return "lagrange"; }
+  using SsipLaw::evaluate;
   LawValue evaluate(const Vec3& R21, const Vec3& Psi21, bool want_hessian) const override;
 
   // Constraint values g = (R21 - R21^0, Psi21 - Psi21^0), eq. (65).

@@ -63,7 +63,7 @@ PairResult evaluate_pair(const SsipLaw& law, const Vec3& r1, const Mat3& Lambda1
   PairResult out;
   out.q = relative_coordinates(r1, Lambda1, r2, Lambda2);
   const RelativeCoordinates& q = out.q;
-  const LawValue lv = law.evaluate(q.R21, q.Psi21, want_tangent);
+  const LawValue lv = law.evaluate(q.R21, q.Psi21, want_tangent ? Order::hessian : Order::gradient);
   out.pi = lv.pi;
   const Vec3 gR = lv.gradient.head<3>();
   const Vec3 gP = lv.gradient.tail<3>();

@@ -50,6 +50,7 @@ class TabulatedLaw : public SsipLaw {
   std::string to_json_text() const;
 
   std::string name() const override { return "tabulated"; }
+  using SsipLaw::evaluate;
   LawValue evaluate(const Vec3& R21, const Vec3& Psi21, bool want_hessian) const override;
   double cutoff() const override;
 
