@@ -60,6 +60,19 @@ model::NodalState state_of(const json& r) {
   return s;
 }
 
+// The predictor's last converged increment (issue 16.4): the state before it and its size.
+json previous_json(const model::NodalState& previous, double size) {
+  return {{"step_size", size},
+          {"nodes", nodes_json(previous)},
+          {"multipliers", values(previous.lambda)}};
+}
+
+void read_previous(const json& r, model::NodalState& previous, double& size) {
+  if (!r.contains("previous")) return;
+  previous = state_of(r.at("previous"));
+  size = r.at("previous").at("step_size").get<double>();
+}
+
 json read_json(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot restart: " + path + " cannot be read");
@@ -100,6 +113,8 @@ json restart_block(const solve::RestartPoint& p, const std::string& model_hash) 
             {"nodes", nodes_json(p.state)},
             {"multipliers", values(p.state.lambda)}};
   if (p.residual_norm >= 0) r["residual_norm"] = p.residual_norm;
+  // The predictor's last converged increment (issue 16.4): the state before it.
+  if (p.previous_size > 0) r["previous"] = previous_json(p.previous, p.previous_size);
   // Phases and arc length: where the run is, and what orients the next predictor.
   if (p.phase > 0) r["phase"] = p.phase;
   if (p.arc0 > 0) {
@@ -112,17 +127,19 @@ json restart_block(const solve::RestartPoint& p, const std::string& model_hash) 
 }
 
 json restart_block(const solve::DynamicRestartPoint& p, const std::string& model_hash) {
-  return {{"version", 1},
-          {"step", p.step},
-          {"step_size", p.step_size},
-          {"model_hash", model_hash},
-          {"nodes", nodes_json(p.state)},
-          {"multipliers", values(p.state.lambda)},
-          {"dynamics",
-           {{"time", p.time},
-            {"external_work", p.external_work},
-            {"history", p.history},
-            {"generator", p.generator}}}};
+  json r = {{"version", 1},
+             {"step", p.step},
+             {"step_size", p.step_size},
+             {"model_hash", model_hash},
+             {"nodes", nodes_json(p.state)},
+             {"multipliers", values(p.state.lambda)},
+             {"dynamics",
+              {{"time", p.time},
+               {"external_work", p.external_work},
+               {"history", p.history},
+               {"generator", p.generator}}}};
+  if (p.previous_size > 0) r["previous"] = previous_json(p.previous, p.previous_size);
+  return r;
 }
 
 SavedRun read_saved_run(const std::string& out_dir, const std::string& model_hash) {
@@ -190,6 +207,7 @@ SavedRun read_saved_run(const std::string& out_dir, const std::string& model_has
       p.external_work = d.at("external_work").get<double>();
       p.history = d.at("history").get<std::vector<double>>();
       p.generator = d.at("generator").get<std::string>();
+      read_previous(r, p.previous, p.previous_size);
       p.steps = std::move(steps);
       saved.dynamics = std::move(p);
     } else {
@@ -200,6 +218,7 @@ SavedRun read_saved_run(const std::string& out_dir, const std::string& model_has
       p.step_size = r.at("step_size").get<double>();
       p.residual_norm = r.value("residual_norm", -1.0);
       p.phase = r.value("phase", 0);
+      read_previous(r, p.previous, p.previous_size);
       if (r.contains("arc0")) {
         p.arc0 = r.at("arc0").get<double>();
         p.direction = vector_of(r.at("direction").get<std::vector<double>>());

@@ -1392,7 +1392,7 @@ void Reader::solver(const YAML::Node& n, const std::string& path, model::SolverD
                     {"method", "load_steps", "max_iterations", "residual_tolerance",
                      "increment_tolerance", "max_cutbacks", "min_step", "linear_solver", "petsc",
                      "arc_length", "divergence_growth", "max_increment", "line_search",
-                     "line_search_steps", "factorization_threads"});
+                     "line_search_steps", "predictor", "factorization_threads"});
   const int imax = std::numeric_limits<int>::max();
   if (auto* v = m.find("method")) s.method = method(*v, child(path, "method"));
   if (auto* v = m.find("arc_length")) {
@@ -1414,6 +1414,8 @@ void Reader::solver(const YAML::Node& n, const std::string& path, model::SolverD
     s.line_search_steps = integer_in(*v, child(path, "line_search_steps"), 1, 30);
   if (auto* v = m.find("factorization_threads"))
     s.factorization_threads = integer_in(*v, child(path, "factorization_threads"), 0, 1024);
+  if (auto* v = m.find("predictor"))
+    s.predictor = choice(*v, child(path, "predictor"), {"none", "extrapolate"});
   if (auto* v = m.find("load_steps"))
     s.load_steps = count(*v, child(path, "load_steps"), 1, kMaxSteps, "load steps");
   if (auto* v = m.find("max_iterations"))

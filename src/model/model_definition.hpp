@@ -225,6 +225,9 @@ struct SolverDefinition {
   // Backtracking line search on the residual norm (halving, at most line_search_steps).
   bool line_search = false;
   int line_search_steps = 6;
+  // Start of each step's Newton (issue 16.4): "extrapolate" the last converged increment
+  // on the manifold (scaled by the step ratio), or "none" (the last converged state).
+  std::string predictor = "extrapolate";
   int load_steps = 10;
   int max_iterations = 25;
   double residual_tolerance = 1e-8;   // on |R| / max(1, |F_ext|)

@@ -260,47 +260,62 @@ std::string follow_path(const model::BeamModel& model, const ArcLengthOptions& o
     PathSystem::Evaluation e;
     std::vector<double> rnorms, inorms;
     double target_control = 0;  // displacement control: the step's increment of the dof
-    if (!at_state.ok || !sys.factorize()) {
+    // Extrapolation: the last step scaled to this arc length (it satisfies the constraint,
+    // whose norm is that of the last step's translations and load factor).
+    const double scale = at.previous_size > 0 ? ds / at.previous_size : 0;
+    const bool extrapolate = opt.predictor == Predictor::Extrapolate && control < 0 &&
+                             ds0 > 0 && scale > 0 && prev_du.size() == nf &&
+                             lambda + scale * prev_dl <= end;
+    if (extrapolate && at_state.ok) {
+      Du = scale * prev_du;
+      Dl = scale * prev_dl;
+      model::BeamModel::update(
+          trial, extrapolated_increment(at.previous, at.state, scale, model.constrained(),
+                                        sys.expand(Eigen::VectorXd::Zero(nf), Dl)));
+    }
+    if (!at_state.ok || (!extrapolate && !sys.factorize())) {
       reason = at_state.ok ? "singular tangent at the converged state" : at_state.reason;
     } else {
-      // Predictor: tangent direction (b, 1), oriented along the previous step.
-      const Eigen::VectorXd b = sys.solve(sys.q());
-      const double tangent_len = std::sqrt(sys.dot(b, b) + psi2);
-      double dl;
-      if (control >= 0) {
-        // Displacement control: the dof moves by ds per step, in the direction of the first.
-        if (ds0 == 0) {
-          dl = opt.initial_step;
-          ds = ds0 = std::abs(dl * b(control));
-          sign = dl * b(control) >= 0 ? 1 : -1;
+      if (!extrapolate) {
+        // Predictor: tangent direction (b, 1), oriented along the previous step.
+        const Eigen::VectorXd b = sys.solve(sys.q());
+        const double tangent_len = std::sqrt(sys.dot(b, b) + psi2);
+        double dl;
+        if (control >= 0) {
+          // Displacement control: the dof moves by ds per step, in the direction of the first.
           if (ds0 == 0) {
-            reason = "the control dof does not move with the load factor at the start";
-            dl = 0;
+            dl = opt.initial_step;
+            ds = ds0 = std::abs(dl * b(control));
+            sign = dl * b(control) >= 0 ? 1 : -1;
+            if (ds0 == 0) {
+              reason = "the control dof does not move with the load factor at the start";
+              dl = 0;
+            }
           }
-        }
-        target_control = sign * ds;
-        if (opt.control_until) {
-          const double now = control_value(at.state), left = *opt.control_until - now;
-          if (std::abs(left) <= ds || left * sign < 0) {
-            target_control = left;
-            landing = true;
+          target_control = sign * ds;
+          if (opt.control_until) {
+            const double now = control_value(at.state), left = *opt.control_until - now;
+            if (std::abs(left) <= ds || left * sign < 0) {
+              target_control = left;
+              landing = true;
+            }
           }
+          dl = b(control) != 0 ? target_control / b(control) : 0;
+        } else if (steps_here == 0 && ds0 == 0) {
+          dl = opt.initial_step;
+          ds = ds0 = dl * tangent_len;
+        } else {
+          dl = ds / tangent_len;
+          if (sys.dot(b, prev_du) + psi2 * prev_dl < 0) dl = -dl;
         }
-        dl = b(control) != 0 ? target_control / b(control) : 0;
-      } else if (steps_here == 0 && ds0 == 0) {
-        dl = opt.initial_step;
-        ds = ds0 = dl * tangent_len;
-      } else {
-        dl = ds / tangent_len;
-        if (sys.dot(b, prev_du) + psi2 * prev_dl < 0) dl = -dl;
+        if (!opt.control_until && lambda + dl > end) {
+          fixed = true;
+          dl = end - lambda;
+        }
+        Du = dl * b;
+        Dl = dl;
+        model::BeamModel::update(trial, sys.expand(Du, Dl));
       }
-      if (!opt.control_until && lambda + dl > end) {
-        fixed = true;
-        dl = end - lambda;
-      }
-      Du = dl * b;
-      Dl = dl;
-      model::BeamModel::update(trial, sys.expand(Du, Dl));
       double last_inc = std::numeric_limits<double>::infinity(), first = -1;
       double norms[3] = {0, 0, 0}, incs[2] = {last_inc, last_inc};
       for (it = 0; reason.empty(); ++it) {
@@ -417,6 +432,8 @@ std::string follow_path(const model::BeamModel& model, const ArcLengthOptions& o
       ++at.step;
       ++steps_here;
       lambda = fixed ? end : lambda + Dl;
+      at.previous = std::move(at.state);
+      at.previous_size = ds;
       at.state = std::move(trial);
       at_state = e;
       tangent_current = true;

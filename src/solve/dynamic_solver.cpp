@@ -53,6 +53,7 @@ DynamicSolverOptions DynamicSolverOptions::from(const model::ModelDefinition& d,
   o.newton.line_search = d.solver.line_search;
   o.newton.line_search_steps = d.solver.line_search_steps;
   o.max_cutbacks = d.solver.max_cutbacks;
+  o.predictor = predictor_named(d.solver.predictor);
   o.end_time = y.end_time;
   o.time_step = y.time_step;
   o.adaptive = y.adaptive;
@@ -155,6 +156,10 @@ DynamicSolution solve_dynamic(const model::BeamModel& model, dynamics::DynamicMo
 
   double t = 0, h = opt.time_step, lambda = opt.load_factor(0), work = 0;
   int step_number = 0, rejected = 0;
+  // The predictor's history: the state before the last converged step and its size.
+  model::NodalState previous;
+  double previous_h = 0;
+  const bool predict = opt.predictor == Predictor::Extrapolate && !dyn.overdamped();
   if (start) {
     // A restart: the state, time, step size, work and the inertia points' history of the
     // step it was saved after (the history checked against the state: a file edited by
@@ -180,6 +185,9 @@ DynamicSolution solve_dynamic(const model::BeamModel& model, dynamics::DynamicMo
     work = start->external_work;
     step_number = start->step;
     lambda = opt.load_factor(t);
+    check_predictor_history(start->state, start->previous, start->previous_size);
+    previous = start->previous;
+    previous_h = start->previous_size;
   } else if (!dyn.overdamped()) {
     initial_accelerations(model, dyn, sol.state, lambda, opt.newton.linear_solver, log);
   }
@@ -233,6 +241,8 @@ DynamicSolution solve_dynamic(const model::BeamModel& model, dynamics::DynamicMo
     p.external_work = work;
     p.history = dyn.history_values();
     p.generator = dyn.generator_state();
+    p.previous = previous;
+    p.previous_size = previous_h;
     on_checkpoint(p);
   };
 
@@ -259,8 +269,18 @@ DynamicSolution solve_dynamic(const model::BeamModel& model, dynamics::DynamicMo
                                  const model::MatrixInserter* insert) {
       dyn.assemble(s, h_try, f, insert);
     };
-    NewtonReport rep =
-        newton.run(trial, lambda_new, model.prescribed_increment(lambda, lambda_new), &extra);
+    Eigen::VectorXd prescribed = model.prescribed_increment(lambda, lambda_new);
+    // Predictor: the last converged increment scaled to this step (a constant-velocity
+    // start: x_n + h v with the last step's secant velocity); it imposes the prescribed
+    // increment itself. The first step of a run starts from the converged state.
+    if (predict && previous_h > 0) {
+      model::BeamModel::update(trial, extrapolated_increment(previous, sol.state,
+                                                             h_try / previous_h,
+                                                             model.constrained(), prescribed));
+      prescribed.resize(0);
+      newton.settle_translations(trial, NewtonTarget{lambda_new * model.external_load()}, &extra);
+    }
+    NewtonReport rep = newton.run(trial, lambda_new, prescribed, &extra);
     if (rep.outcome == Outcome::Converged) {
       const double err =
           opt.adaptive && opt.error_tolerance > 0 ? dyn.error_indicator(trial, h_try) : 0;
@@ -275,6 +295,10 @@ DynamicSolution solve_dynamic(const model::BeamModel& model, dynamics::DynamicMo
       }
       work += load_work(model, sol.state, trial, lambda, lambda_new);
       dyn.accept(trial, h_try);
+      if (predict) {
+        previous = std::move(sol.state);
+        previous_h = h_try;
+      }
       sol.state = std::move(trial);
       t = t_new;
       lambda = lambda_new;
@@ -331,6 +355,8 @@ DynamicSolution solve_dynamic(const model::BeamModel& model, dynamics::DynamicMo
   sol.next.external_work = work;
   sol.next.history = dyn.history_values();
   sol.next.generator = dyn.generator_state();
+  sol.next.previous = std::move(previous);
+  sol.next.previous_size = previous_h;
   if (sol.result.status == "converged")
     sol.result.message = "reached time " + format("%.6g", t) + " in " +
                          std::to_string(step_number) + " steps";

@@ -21,6 +21,10 @@ namespace sectio::solve {
 
 struct DynamicSolverOptions {
   NewtonOptions newton;
+  // Start of each step's Newton (issue 16.4): the last converged increment extrapolated by
+  // the step ratio (generalized-alpha only: the increments of Brownian dynamics are random),
+  // or the last converged state (Predictor::None).
+  Predictor predictor = Predictor::Extrapolate;
   int max_cutbacks = 10;
   double end_time = 1, time_step = 0.01;
   bool adaptive = false;
@@ -53,6 +57,10 @@ struct DynamicRestartPoint {
   std::vector<double> history;
   std::string generator;
   std::vector<model::StepRecord> steps;
+  // The predictor's history: the state before the last converged step and that step's
+  // size (0: none).
+  model::NodalState previous;
+  double previous_size = 0;
 };
 using DynamicCheckpointObserver = std::function<void(const DynamicRestartPoint&)>;
 

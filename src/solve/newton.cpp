@@ -292,6 +292,66 @@ NewtonReport Newton::run(model::NodalState& state, const NewtonTarget& target,
   }
 }
 
+bool Newton::settle_translations(model::NodalState& state, const NewtonTarget& target,
+                                 const ExtraTerms* extra) {
+  if (distributed_) return false;
+  const int nf = map_.num_free(), nodal = model_.num_nodal_dofs();
+  std::vector<bool> held(nf);  // rotations and multipliers keep their values
+  for (int f = 0; f < nf; ++f) {
+    const int g = map_.global_of_free[f];
+    held[f] = g >= nodal || g % 6 >= 3;
+  }
+  if (!settle_assembler_) {
+    settle_assembler_ = std::make_unique<SparseAssembler>(nf);
+    settle_linear_ = make_linear_solver(opt_.linear_solver);
+    if (settle_linear_->wants_near_null_space())
+      settle_linear_->set_near_null_space(
+          rigid_body_modes(model_.reference_state().x, map_.global_of_free));
+  }
+  SparseAssembler& tangent = *settle_assembler_;
+  tangent.forget_pattern();
+  tangent.begin();
+  std::vector<int> free;
+  const model::MatrixInserter insert = [&](const std::vector<int>& dofs, const Eigen::MatrixXd& k) {
+    free.resize(dofs.size());
+    for (std::size_t a = 0; a < dofs.size(); ++a) {
+      const int f = map_.free_of_global[dofs[a]];
+      free[a] = f >= 0 && !held[f] ? f : -1;
+    }
+    tangent.add(free, k);
+  };
+  Eigen::VectorXd f_int, f_extra;
+  try {
+    model_.assemble_internal(state, f_int, &insert, target.strengths);
+    if (extra) {
+      f_extra.setZero(model_.num_dofs());
+      (*extra)(state, f_extra, &insert);
+      f_int += f_extra;
+    }
+  } catch (const std::domain_error&) {
+    return false;
+  }
+  // The held dofs: a unit diagonal and a zero right-hand side (their increment is 0).
+  const std::vector<int> one(1);
+  Eigen::MatrixXd unit = Eigen::MatrixXd::Identity(1, 1);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nf);
+  for (int f = 0; f < nf; ++f) {
+    if (held[f]) {
+      tangent.add({f}, unit);
+    } else {
+      const int g = map_.global_of_free[f];
+      rhs(f) = target.load(g) - f_int(g);
+    }
+  }
+  if (!rhs.allFinite() || !settle_linear_->factorize(tangent.finish())) return false;
+  Eigen::VectorXd dx_free;
+  if (!settle_linear_->solve(rhs, dx_free, nullptr) || !dx_free.allFinite()) return false;
+  Eigen::VectorXd dx = Eigen::VectorXd::Zero(model_.num_dofs());
+  for (int f = 0; f < nf; ++f) dx(map_.global_of_free[f]) = dx_free(f);
+  model::BeamModel::update(state, dx);
+  return true;
+}
+
 std::string Newton::nonfinite_dofs(const Eigen::VectorXd& v) const {
   std::ostringstream s;
   int shown = 0;

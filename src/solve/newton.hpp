@@ -74,6 +74,14 @@ class Newton {
   // The same for any load vector and interaction strengths (phases).
   NewtonReport run(model::NodalState& state, const NewtonTarget& target,
                    const Eigen::VectorXd& prescribed, const ExtraTerms* extra = nullptr);
+  // The predictor's second half (issue 16.4): one linear solve for the free translations
+  // (and nothing else) at the rotations of `state`, K_tt dx_t = -R_t. With the rotations held,
+  // a beam's strains are linear in the positions, so for beams under dead loads this is
+  // the exact equilibrium of the positions for the predicted rotations: it removes the
+  // axial strain of an extrapolated chord, which would otherwise start Newton at 1e2-1e3
+  // x its tolerance scale. Returns false (state unchanged) if it cannot be done.
+  bool settle_translations(model::NodalState& state, const NewtonTarget& target,
+                           const ExtraTerms* extra = nullptr);
   // The first few dofs of v that are NaN/inf, e.g. "beam 'b' node 3 ux".
   std::string nonfinite_dofs(const Eigen::VectorXd& v) const;
   // "beam 'b' node 3 rz (1.2e+03)" for the largest free residual entries.
@@ -89,6 +97,10 @@ class Newton {
   bool distributed_ = false;  // a run of several MPI ranks (solve/distributed.hpp)
   std::unique_ptr<SparseAssembler> assembler_;  // the tangent and its kept pattern
   std::unique_ptr<LinearSolver> linear_;
+  // settle_translations' own tangent and solver (made at its first use): its pattern is
+  // rebuilt each time, so its bits do not depend on the run's history (restarts).
+  std::unique_ptr<SparseAssembler> settle_assembler_;
+  std::unique_ptr<LinearSolver> settle_linear_;
 };
 
 }  // namespace sectio::solve

@@ -58,6 +58,7 @@ StaticSolverOptions StaticSolverOptions::from(const model::SolverDefinition& d) 
   o.max_increment = d.max_increment;
   o.line_search = d.line_search;
   o.line_search_steps = d.line_search_steps;
+  o.predictor = predictor_named(d.predictor);
   o.method = d.method == model::SolverDefinition::Method::ArcLength ? PhasePlan::Method::ArcLength
                                                                     : PhasePlan::Method::LoadStepping;
   const model::ArcLengthDefinition& a = d.arc_length;
@@ -77,6 +78,7 @@ StaticSolverOptions StaticSolverOptions::from(const model::SolverDefinition& d) 
   al.linear_solver = o.linear_solver;
   al.divergence_growth = d.divergence_growth;
   al.max_increment = d.max_increment;
+  al.predictor = o.predictor;
   return o;
 }
 
@@ -194,17 +196,38 @@ std::string load_stepping(const model::BeamModel& model, const StaticSolverOptio
     const auto t0 = std::chrono::steady_clock::now();
     model::NodalState trial = at.state;
     const model::Loading loading = phase.at(target);
+    Eigen::VectorXd prescribed = phase.uniform
+                                     ? model.prescribed_increment(lambda, target)
+                                     : model.prescribed_increment(phase.at(lambda), loading);
+    // Predictor: the last converged increment of this phase, scaled to this step (also
+    // after a cut-back); it imposes the prescribed increment itself. The first step of a run
+    // or phase has no history and starts from the converged state.
+    if (options.predictor == Predictor::Extrapolate && at.previous_size > 0) {
+      model::BeamModel::update(trial,
+                               extrapolated_increment(at.previous, at.state,
+                                                      (target - lambda) / at.previous_size,
+                                                      model.constrained(), prescribed));
+      prescribed.resize(0);
+      // (then the translations at the predicted rotations: Newton::settle_translations)
+      if (phase.uniform)
+        newton.settle_translations(trial, NewtonTarget{target * model.external_load()});
+      else
+        newton.settle_translations(
+            trial, NewtonTarget{model.external_load(loading), &loading.strengths});
+    }
     // (A run without phases keeps its arithmetic: lambda f_ext.)
     NewtonReport rep =
         phase.uniform
-            ? newton.run(trial, target, model.prescribed_increment(lambda, target))
+            ? newton.run(trial, target, prescribed)
             : newton.run(trial, NewtonTarget{model.external_load(loading), &loading.strengths},
-                         model.prescribed_increment(phase.at(lambda), loading));
+                         prescribed);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (rep.outcome == Outcome::Converged) {
       ++at.step;
+      at.previous_size = target - lambda;
       lambda = target;
+      at.previous = std::move(at.state);
       at.state = std::move(trial);
       last_residual = rep.residual;
       model::StepRecord rec;
@@ -301,6 +324,7 @@ StaticSolution solve_static(const model::BeamModel& model, const StaticSolverOpt
                                   std::to_string(start->state.lambda.size()) +
                                   " coupling multipliers, the model " +
                                   std::to_string(model.num_multipliers()));
+    check_predictor_history(start->state, start->previous, start->previous_size);
     at = *start;
     first_phase = std::size_t(start->phase);
     sol.result.steps = start->history;
@@ -335,6 +359,8 @@ StaticSolution solve_static(const model::BeamModel& model, const StaticSolverOpt
       at.direction.resize(0);
       at.direction_load = 0;
       at.control_sign = 0;
+      at.previous = {};  // the predictor starts afresh: the phase ramps other loads
+      at.previous_size = 0;
     }
     at.phase = int(k);
     if (!phase.name.empty())

@@ -31,6 +31,9 @@ struct StaticSolverOptions {
   double max_increment = 0;
   bool line_search = false;
   int line_search_steps = 6;
+  // The start of each load step's Newton (issue 16.4): the extrapolated last increment, or
+  // the last converged state (Predictor::None, the behaviour before).
+  Predictor predictor = Predictor::Extrapolate;
   // Method of a run without phases (and of phases that name none).
   PhasePlan::Method method = PhasePlan::Method::LoadStepping;
   // Arc-length settings (arc-length phases); its tolerances, iteration limit, cut-backs and

@@ -2,10 +2,46 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
+#include "so3/so3.hpp"
 #include "solve/stop.hpp"
 
 namespace sectio::solve {
+
+Predictor predictor_named(const std::string& name) {
+  if (name == "none") return Predictor::None;
+  if (name == "extrapolate") return Predictor::Extrapolate;
+  throw std::invalid_argument("solver option predictor must be none or extrapolate, got '" +
+                              name + "'");
+}
+
+Eigen::VectorXd extrapolated_increment(const model::NodalState& previous,
+                                       const model::NodalState& now, double a,
+                                       const std::vector<bool>& constrained,
+                                       const Eigen::VectorXd& prescribed) {
+  const Eigen::Index nodes = Eigen::Index(now.x.size()), nodal = 6 * nodes;
+  Eigen::VectorXd dx = Eigen::VectorXd::Zero(Eigen::Index(constrained.size()));
+  for (Eigen::Index n = 0; n < nodes; ++n) {
+    dx.segment<3>(6 * n) = a * (now.x[n] - previous.x[n]);
+    dx.segment<3>(6 * n + 3) =
+        a * so3::rotation_vector_from_quaternion(now.q[n] * previous.q[n].conjugate());
+  }
+  if (now.lambda.size() == dx.size() - nodal && previous.lambda.size() == now.lambda.size())
+    dx.tail(now.lambda.size()) = a * (now.lambda - previous.lambda);
+  for (Eigen::Index g = 0; g < dx.size(); ++g)
+    if (constrained[g]) dx(g) = prescribed.size() ? prescribed(g) : 0.0;
+  return dx;
+}
+
+void check_predictor_history(const model::NodalState& state, const model::NodalState& previous,
+                             double size) {
+  if (size == 0) return;
+  if (!(size > 0 && std::isfinite(size)) || previous.x.size() != state.x.size() ||
+      previous.q.size() != state.q.size() || previous.lambda.size() != state.lambda.size())
+    throw std::invalid_argument("restart: the predictor's previous state does not fit the "
+                                "saved state (or its step size is not positive)");
+}
 
 model::Loading PhasePlan::at(double t) const {
   auto lerp = [t](const std::vector<double>& a, const std::vector<double>& b) {

@@ -16,6 +16,30 @@
 
 namespace sectio::solve {
 
+// The start of each step's Newton (issue 16.4, solver.predictor): the last converged state
+// (None), or the extrapolation of the last converged increment on the manifold
+// (Extrapolate; extrapolated_increment).
+enum class Predictor { None, Extrapolate };
+// "none" or "extrapolate"; throws std::invalid_argument for another name.
+Predictor predictor_named(const std::string& name);
+
+// The increment (num_dofs, as BeamModel::update applies it) that extrapolates the last
+// converged step, from `previous` to `now`, by the step ratio `a`: positions and coupling
+// multipliers by a (now - previous), rotations by the spatial rotation vector
+// a log(R_now R_previous^T), so that the update gives R = exp(a log(R_n R_{n-1}^T)) R_n.
+// Constrained dofs take `prescribed` (this step's exact increment of the supports and
+// prescribed motions) instead, so they land bit for bit where the step without predictor
+// puts them.
+Eigen::VectorXd extrapolated_increment(const model::NodalState& previous,
+                                       const model::NodalState& now, double a,
+                                       const std::vector<bool>& constrained,
+                                       const Eigen::VectorXd& prescribed);
+
+// A restart's predictor history: throws std::invalid_argument unless `size` is 0 (none) or
+// positive with `previous` of the saved state's shape.
+void check_predictor_history(const model::NodalState& state, const model::NodalState& previous,
+                             double size);
+
 // Free-dof numbering: constrained dofs are eliminated from the linear system.
 struct DofMap {
   std::vector<int> free_of_global;  // -1 for constrained dofs
@@ -65,6 +89,10 @@ struct PhasePlan {
 // run, so the final result is bitwise the same.
 struct RestartPoint {
   model::NodalState state;
+  // The predictor's history (issue 16.4): the state before the last converged step and that
+  // step's load-factor increment (0: none, at the start of a run or phase).
+  model::NodalState previous;
+  double previous_size = 0;
   double load_factor = 0;
   int step = 0;
   double step_size = 0;
