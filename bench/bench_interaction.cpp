@@ -137,7 +137,7 @@ std::shared_ptr<const potential::SsipLaw> make_law(int kind) {
   return cache[kind];
 }
 
-void element_pair(benchmark::State& state, bool tangent) {
+void element_pair(benchmark::State& state, bool tangent, bool reference = false) {
   const int kind = int(state.range(0));
   const Pair pair(kind == Quadratic);
   const auto law = make_law(kind);
@@ -149,8 +149,12 @@ void element_pair(benchmark::State& state, bool tangent) {
     pair.kinematics(ka, kb);
     out.resize(36, tangent);
     out.energy = 0;
-    interaction::integrate_pairs(*law, pair.views[0], ka, pair.views[1], kb, pair.terms, INFINITY,
-                                 tangent, out);
+    if (reference)
+      interaction::integrate_pairs_reference(*law, pair.views[0], ka, pair.views[1], kb,
+                                             pair.terms, INFINITY, tangent, out);
+    else
+      interaction::integrate_pairs(*law, pair.views[0], ka, pair.views[1], kb, pair.terms,
+                                   INFINITY, tangent, out);
     benchmark::DoNotOptimize(out.residual.data());
   }
   state.SetLabel(kLawNames[kind]);
@@ -163,6 +167,21 @@ BENCHMARK(BM_ElementPairResidualTangent)->DenseRange(0, kKinds - 1)->Unit(benchm
 
 static void BM_ElementPairResidual(benchmark::State& state) { element_pair(state, false); }
 BENCHMARK(BM_ElementPairResidual)->DenseRange(0, kKinds - 1)->Unit(benchmark::kMicrosecond);
+
+// The same with the scatter per section pair of before issue 16.3 (dense B per pair).
+static void BM_ElementPairResidualTangentReference(benchmark::State& state) {
+  element_pair(state, true, true);
+}
+BENCHMARK(BM_ElementPairResidualTangentReference)
+    ->DenseRange(0, kKinds - 1)
+    ->Unit(benchmark::kMicrosecond);
+
+static void BM_ElementPairResidualReference(benchmark::State& state) {
+  element_pair(state, false, true);
+}
+BENCHMARK(BM_ElementPairResidualReference)
+    ->DenseRange(0, kKinds - 1)
+    ->Unit(benchmark::kMicrosecond);
 
 // --- cost split of one residual + tangent evaluation ---------------------------------------
 
@@ -218,7 +237,10 @@ static void BM_SplitKinematics(benchmark::State& state) {
 BENCHMARK(BM_SplitKinematics)->Unit(benchmark::kMicrosecond);
 
 // Scatter of 25 section pairs: w B^T r_s and w B^T K_s B into the 36 x 36 element-pair system.
+// Argument 0: per sample point (SampleScatter, as integrate_pairs does it); 1: per pair with
+// the block-structured scatter_pair; 2: per pair with the dense reference (before 16.3).
 static void BM_SplitScatter(benchmark::State& state) {
+  const int variant = int(state.range(0));
   const Pair pair(false);
   std::vector<beam::SectionKinematics> ka, kb;
   pair.kinematics(ka, kb);
@@ -226,14 +248,24 @@ static void BM_SplitScatter(benchmark::State& state) {
   const auto r = potential::evaluate_pair(*law, ka[0].position, ka[0].triad, kb[0].position,
                                           kb[0].triad, true);
   interaction::LocalSystem out;
+  interaction::SampleScatter scatter;
   for (auto _ : state) {
     out.resize(36, true);
-    for (const auto& t : pair.terms)
-      interaction::scatter_pair(&ka[t.i], 0, &kb[t.j], 18, r.residual, &r.tangent, t.weight, out);
+    if (variant == 0) {
+      scatter.begin(ka, kb, true);
+      for (const auto& t : pair.terms) scatter.add(t.i, t.j, r.residual, &r.tangent, t.weight);
+      scatter.finish(0, 18, out);
+    } else {
+      for (const auto& t : pair.terms)
+        (variant == 1 ? interaction::scatter_pair : interaction::scatter_pair_reference)(
+            &ka[t.i], 0, &kb[t.j], 18, r.residual, &r.tangent, t.weight, out);
+    }
     benchmark::DoNotOptimize(out.tangent.data());
   }
+  static const char* names[] = {"per_sample_point", "per_pair_blocks", "per_pair_dense_reference"};
+  state.SetLabel(names[variant]);
 }
-BENCHMARK(BM_SplitScatter)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SplitScatter)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 
 // Spin stiffness (variation of the spin shape functions under the summed moment, forward
 // AD), once per sample point: 5 + 5 calls.

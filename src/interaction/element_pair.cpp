@@ -80,14 +80,20 @@ std::vector<SamplePoint> element_rule(const beam::SimoReissnerElement& element, 
   return rule;
 }
 
-PairIntegration integrate_pairs(const potential::SsipLaw& law, const ElementView& a,
-                                const std::vector<beam::SectionKinematics>& ka,
-                                const ElementView& b,
-                                const std::vector<beam::SectionKinematics>& kb,
-                                const std::vector<PairTerm>& terms, double cutoff,
-                                bool want_tangent, LocalSystem& out,
-                                std::vector<SampleLoad>* loads_a,
-                                std::vector<SampleLoad>* loads_b) {
+namespace {
+
+// kPerSample: the scatter per sample point (SampleScatter); else per section pair through
+// the dense reference scatter (before issue 16.3).
+template <bool kPerSample>
+PairIntegration integrate(const potential::SsipLaw& law, const ElementView& a,
+                          const std::vector<beam::SectionKinematics>& ka, const ElementView& b,
+                          const std::vector<beam::SectionKinematics>& kb,
+                          const std::vector<PairTerm>& terms, double cutoff, bool want_tangent,
+                          LocalSystem& out, std::vector<SampleLoad>* loads_a,
+                          std::vector<SampleLoad>* loads_b) {
+  // Per thread, kept between calls: no allocation per element pair once warm.
+  thread_local SampleScatter scatter;
+  if (kPerSample) scatter.begin(ka, kb, want_tangent);
   const int na6 = 6 * a.element->num_nodes(), nb6 = 6 * b.element->num_nodes();
   if (out.residual.size() != na6 + nb6) out.resize(na6 + nb6, want_tangent);
   std::vector<Vec3> ma(ka.size(), Vec3::Zero()), mb(kb.size(), Vec3::Zero());
@@ -107,8 +113,11 @@ PairIntegration integrate_pairs(const potential::SsipLaw& law, const ElementView
                  : potential::evaluate_pair(law, s1.position, s1.triad, s2.position, s2.triad,
                                             want_tangent);
     out.energy += t.weight * pr.pi;
-    scatter_pair(&s1, 0, &s2, na6, pr.residual, want_tangent ? &pr.tangent : nullptr, t.weight,
-                 out);
+    if (kPerSample)
+      scatter.add(t.i, t.j, pr.residual, want_tangent ? &pr.tangent : nullptr, t.weight);
+    else
+      scatter_pair_reference(&s1, 0, &s2, na6, pr.residual,
+                             want_tangent ? &pr.tangent : nullptr, t.weight, out);
     if (want_tangent) {
       ma[t.i] += t.weight * pr.m1;
       mb[t.j] += t.weight * pr.m2;
@@ -128,11 +137,36 @@ PairIntegration integrate_pairs(const potential::SsipLaw& law, const ElementView
       l.moment -= t.weight * pr.m2;
     }
   }
+  if (kPerSample) scatter.finish(0, na6, out);
   if (want_tangent) {
     for (std::size_t i = 0; i < ka.size(); ++i) add_spin_stiffness(a, ka[i], ma[i], 0, out);
     for (std::size_t j = 0; j < kb.size(); ++j) add_spin_stiffness(b, kb[j], mb[j], na6, out);
   }
   return info;
+}
+
+}  // namespace
+
+PairIntegration integrate_pairs(const potential::SsipLaw& law, const ElementView& a,
+                                const std::vector<beam::SectionKinematics>& ka,
+                                const ElementView& b,
+                                const std::vector<beam::SectionKinematics>& kb,
+                                const std::vector<PairTerm>& terms, double cutoff,
+                                bool want_tangent, LocalSystem& out,
+                                std::vector<SampleLoad>* loads_a,
+                                std::vector<SampleLoad>* loads_b) {
+  return integrate<true>(law, a, ka, b, kb, terms, cutoff, want_tangent, out, loads_a, loads_b);
+}
+
+PairIntegration integrate_pairs_reference(const potential::SsipLaw& law, const ElementView& a,
+                                          const std::vector<beam::SectionKinematics>& ka,
+                                          const ElementView& b,
+                                          const std::vector<beam::SectionKinematics>& kb,
+                                          const std::vector<PairTerm>& terms, double cutoff,
+                                          bool want_tangent, LocalSystem& out,
+                                          std::vector<SampleLoad>* loads_a,
+                                          std::vector<SampleLoad>* loads_b) {
+  return integrate<false>(law, a, ka, b, kb, terms, cutoff, want_tangent, out, loads_a, loads_b);
 }
 
 }  // namespace sectio::interaction

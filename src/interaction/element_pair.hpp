@@ -71,5 +71,15 @@ PairIntegration integrate_pairs(const potential::SsipLaw& law, const ElementView
                                 bool want_tangent, LocalSystem& out,
                                 std::vector<SampleLoad>* loads_a = nullptr,
                                 std::vector<SampleLoad>* loads_b = nullptr);
+// The same with the scatter per section pair through scatter_pair_reference (the code
+// before issue 16.3), for tests and benchmarks: equal to integrate_pairs up to round-off.
+PairIntegration integrate_pairs_reference(const potential::SsipLaw& law, const ElementView& a,
+                                          const std::vector<beam::SectionKinematics>& ka,
+                                          const ElementView& b,
+                                          const std::vector<beam::SectionKinematics>& kb,
+                                          const std::vector<PairTerm>& terms, double cutoff,
+                                          bool want_tangent, LocalSystem& out,
+                                          std::vector<SampleLoad>* loads_a = nullptr,
+                                          std::vector<SampleLoad>* loads_b = nullptr);
 
 }  // namespace sectio::interaction
