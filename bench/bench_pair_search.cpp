@@ -115,3 +115,44 @@ void BM_PairSearchRtree(benchmark::State& st) {
 BENCHMARK(BM_PairSearchRtree)->Apply(sizes<100000>);
 
 }  // namespace
+
+// Issue 16.3: the Verlet list (VerletPairs) against a fresh search per call, both with the
+// boxes around the sample points made in the call: N fibre elements of 5 sample points,
+// margin half the cutoff, every point drifting by 0.05 r per call (Newton iterations of a
+// slowly deforming network), skin 0.5 min(cutoff, element length) = 2 r as the model uses
+// it (so a new search every ~20 calls). Argument 1: 0 = skin 0 (a fresh search per call),
+// 1 = the skin. Reports candidate searches per call.
+void BM_VerletPairs(benchmark::State& st) {
+  const int n = int(st.range(0));
+  const double skin = st.range(1) ? 0.5 * std::min(kCutoff, kLength) : 0.0;
+  const double fibre_volume = M_PI * kRadius * kRadius * kLength;
+  const double side = std::cbrt(n * fibre_volume / kVolumeFraction);
+  std::mt19937 g(1);
+  std::uniform_real_distribution<double> u(0, side);
+  std::normal_distribution<double> nd(0, 1);
+  std::vector<std::vector<Eigen::Vector3d>> points(n);
+  std::vector<Eigen::Vector3d> velocity(n);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d c(u(g), u(g), u(g));
+    const Eigen::Vector3d t = Eigen::Vector3d(nd(g), nd(g), nd(g)).normalized();
+    for (int k = 0; k < 5; ++k) points[i].push_back(c + (k / 4.0 - 0.5) * kLength * t);
+    velocity[i] = 0.05 * kRadius * Eigen::Vector3d(nd(g), nd(g), nd(g)).normalized();
+  }
+  si::VerletPairs list(skin);
+  std::size_t pairs = 0;
+  for (auto _ : st) {
+    st.PauseTiming();
+    for (int i = 0; i < n; ++i)
+      for (auto& p : points[i]) p += velocity[i];
+    st.ResumeTiming();
+    const auto p = list.find(points, 0.5 * kCutoff);
+    pairs = p.size();
+    benchmark::DoNotOptimize(p.data());
+  }
+  st.counters["pairs_per_box"] = double(pairs) / double(n);
+  st.counters["searches_per_call"] = double(list.searches()) / double(list.calls());
+  st.SetLabel(skin > 0 ? "skin 2 r" : "skin 0 (fresh search per call)");
+}
+BENCHMARK(BM_VerletPairs)
+    ->ArgsProduct({{1000, 10000}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);

@@ -343,4 +343,72 @@ std::vector<std::pair<int, int>> overlapping_pairs(const std::vector<Box>& boxes
   return out;
 }
 
+bool boxes_overlap(const Box& a, const Box& b) { return overlap(a, b); }
+
+void VerletPairs::set_skin(double skin) {
+  if (skin != skin_) built_ = false;
+  skin_ = skin;
+}
+
+std::vector<std::pair<int, int>> VerletPairs::find(
+    const std::vector<std::vector<Eigen::Vector3d>>& points, double margin,
+    const std::function<bool(int, int)>& skip) {
+  if (!(skin_ >= 0) || !std::isfinite(skin_))
+    throw std::invalid_argument("VerletPairs: the skin must be finite and >= 0");
+  ++calls_;
+  const std::size_t n = points.size();
+  // The exact boxes of this call (they also check the points and the margin).
+  std::vector<Box> boxes(n);
+  double scale = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    boxes[k] = bounding_box(points[k], margin);
+    scale = std::max({scale, boxes[k].lo.cwiseAbs().maxCoeff(), boxes[k].hi.cwiseAbs().maxCoeff()});
+  }
+  if (skin_ == 0) {
+    ++searches_;
+    return overlapping_pairs(boxes, skip);
+  }
+  // A point within skin/2 of where it was keeps its box, enlarged by margin, inside the
+  // candidate box (enlarged by margin + skin/2), so every overlapping pair is a candidate;
+  // the guard covers the rounding of the box corners.
+  const double guard = 1e-13 * (scale + margin + skin_);
+  const double allowed = 0.5 * skin_ - guard;
+  bool rebuild = !built_ || margin != margin_ || count_.size() != n || !(allowed > 0);
+  if (!rebuild) {
+    const double allowed2 = allowed * allowed;
+    std::size_t at = 0;
+    for (std::size_t k = 0; k < n && !rebuild; ++k) {
+      if (points[k].size() != count_[k]) {
+        rebuild = true;
+        break;
+      }
+      for (const Eigen::Vector3d& p : points[k])
+        if (!((p - ref_[at++]).squaredNorm() <= allowed2)) {
+          rebuild = true;
+          break;
+        }
+    }
+  }
+  if (rebuild) {
+    ++searches_;
+    std::vector<Box> wide(n);
+    const double wide_margin = margin + 0.5 * skin_;
+    for (std::size_t k = 0; k < n; ++k) wide[k] = bounding_box(points[k], wide_margin);
+    candidates_ = overlapping_pairs(wide, skip);
+    count_.resize(n);
+    ref_.clear();
+    for (std::size_t k = 0; k < n; ++k) {
+      count_[k] = points[k].size();
+      ref_.insert(ref_.end(), points[k].begin(), points[k].end());
+    }
+    margin_ = margin;
+    built_ = true;
+  }
+  std::vector<std::pair<int, int>> out;
+  out.reserve(candidates_.size());
+  for (const auto& p : candidates_)
+    if (overlap(boxes[p.first], boxes[p.second])) out.push_back(p);
+  return out;
+}
+
 }  // namespace sectio::interaction
