@@ -247,6 +247,45 @@ inline Mat3 reference_spin_derivative(const Vec3& phi, const Vec3& v) {
              so3::tangent_inverse_transpose_derivative<double>(half, v);
 }
 
+// Reference triad projection of an augmented matrix (the last 3 rows/columns belong to the
+// spatial spin of Lambda_r): K = P^T Ka P + d(P^T)|_H, with dtheta_r = P_I dtheta_I +
+// P_J dtheta_J (node rotations at rows/columns iI, iJ; iI == iJ for odd node counts, where
+// P_I = I, P_J = 0) and H the spatial moment conjugate to dtheta_r. The variation of
+// P_J^T H = Lambda_I A^T Lambda_I^T H at fixed H (dphi = T(phi) Lambda_I^T (dtheta_J -
+// dtheta_I)) is Wi dtheta_I + Yg dtheta_J; P_I^T H = H - P_J^T H varies oppositely.
+template <int n>
+void project_reference(const Eigen::Matrix<double, n + 3, n + 3>& Ka, int iI, int iJ,
+                       const Mat3& PI, const Mat3& PJ, const Mat3& RI, const Vec3& phi,
+                       const Vec3& H, Eigen::Matrix<double, n, n>& K) {
+  K = Ka.template topLeftCorner<n, n>();
+  const Eigen::Matrix<double, n, 3> Cr = Ka.template topRightCorner<n, 3>();
+  Eigen::Matrix<double, 3, n> Rr = Ka.template bottomLeftCorner<3, n>();
+  const Mat3 Krr = Ka.template bottomRightCorner<3, 3>();
+  K.template middleCols<3>(iI) += Cr * PI;
+  Rr.template middleCols<3>(iI) += Krr * PI;
+  if (iI != iJ) {
+    K.template middleCols<3>(iJ) += Cr * PJ;
+    Rr.template middleCols<3>(iJ) += Krr * PJ;
+    K.template middleRows<3>(iJ) += PJ.transpose() * Rr;
+    const Vec3 RaJ = PJ.transpose() * H;
+    const Mat3 Yg = RI * reference_spin_derivative(phi, Vec3(RI.transpose() * H)) *
+                    so3::tangent<double>(phi) * RI.transpose();
+    const Mat3 Wi = -so3::skew<double>(RaJ) - Yg + PJ.transpose() * so3::skew<double>(H);
+    K.template block<3, 3>(iJ, iI) += Wi;
+    K.template block<3, 3>(iJ, iJ) += Yg;
+    K.template block<3, 3>(iI, iI) -= Wi;
+    K.template block<3, 3>(iI, iJ) -= Yg;
+  }
+  K.template middleRows<3>(iI) += PI.transpose() * Rr;
+}
+
+// P_J = Lambda_I A Lambda_I^T, A = 1/2 T^{-1}(phi/2) T(phi): dtheta_r = (I - P_J) dtheta_I +
+// P_J dtheta_J for Lambda_r = Lambda_I exp(phi/2), phi = rv(Lambda_I^T Lambda_J).
+inline Mat3 reference_projection_J(const Vec3& phi, const Mat3& RI) {
+  const Mat3 A = (so3::tangent_inverse<double>(Vec3(0.5 * phi)) * so3::tangent<double>(phi)) * 0.5;
+  return RI * A * RI.transpose();
+}
+
 template <int N>
 double analytic_tangent(const Impl& im, const std::array<Vec3, N>& x, const std::array<Mat3, N>& R,
                         ResVec<N, double>& res, KMat<N>& K) {
@@ -332,10 +371,9 @@ double analytic_tangent(const Impl& im, const std::array<Vec3, N>& x, const std:
     h += gy[k].cross(y[k]) - tau[k];
   }
   const Vec3 H = Lr * h;
-  Mat3 PI = Mat3::Identity(), PJ = Mat3::Zero(), A = Mat3::Zero();
+  Mat3 PI = Mat3::Identity(), PJ = Mat3::Zero();
   if constexpr (I != J) {
-    A = (so3::tangent_inverse<double>(Vec3(0.5 * ti.phi)) * so3::tangent<double>(ti.phi)) * 0.5;
-    PJ = R[I] * A * R[I].transpose();
+    PJ = reference_projection_J(ti.phi, R[I]);
     PI -= PJ;
     res.template segment<3>(6 * J + 3) += PJ.transpose() * H;
   }
@@ -379,29 +417,8 @@ double analytic_tangent(const Impl& im, const std::array<Vec3, N>& x, const std:
   }
   Ka.template block<3, 3>(n6, n6) += Gsum - so3::skew<double>(H) + Lr * Srr * Lr.transpose();
 
-  // K = P^T Ka P (dtheta_r = P_I dtheta_I + P_J dtheta_J).
-  K = Ka.template topLeftCorner<n6, n6>();
-  const Eigen::Matrix<double, n6, 3> Cr = Ka.template topRightCorner<n6, 3>();
-  Eigen::Matrix<double, 3, n6> Rr = Ka.template bottomLeftCorner<3, n6>();
-  const Mat3 Krr = Ka.template bottomRightCorner<3, 3>();
-  K.template middleCols<3>(6 * I + 3) += Cr * PI;
-  Rr.template middleCols<3>(6 * I + 3) += Krr * PI;
-  if constexpr (I != J) {
-    K.template middleCols<3>(6 * J + 3) += Cr * PJ;
-    Rr.template middleCols<3>(6 * J + 3) += Krr * PJ;
-    K.template middleRows<3>(6 * J + 3) += PJ.transpose() * Rr;
-    // Variation of P_J^T H = Lambda_I A^T Lambda_I^T H at fixed H (dphi = T(phi) Lambda_I^T
-    // (dtheta_J - dtheta_I)); P_I^T H = H - P_J^T H varies oppositely.
-    const Vec3 RaJ = PJ.transpose() * H;
-    const Mat3 Yg = R[I] * reference_spin_derivative(ti.phi, Vec3(R[I].transpose() * H)) *
-                    so3::tangent<double>(ti.phi) * R[I].transpose();
-    const Mat3 Wi = -so3::skew<double>(RaJ) - Yg + PJ.transpose() * so3::skew<double>(H);
-    K.template block<3, 3>(6 * J + 3, 6 * I + 3) += Wi;
-    K.template block<3, 3>(6 * J + 3, 6 * J + 3) += Yg;
-    K.template block<3, 3>(6 * I + 3, 6 * I + 3) -= Wi;
-    K.template block<3, 3>(6 * I + 3, 6 * J + 3) -= Yg;
-  }
-  K.template middleRows<3>(6 * I + 3) += PI.transpose() * Rr;
+  // K = P^T Ka P + d(P^T)|_H (dtheta_r = P_I dtheta_I + P_J dtheta_J).
+  project_reference<n6>(Ka, 6 * I + 3, 6 * J + 3, PI, PJ, R[I], ti.phi, H, K);
   return energy;
 }
 
@@ -537,9 +554,10 @@ SectionKinematics section_n(const std::vector<Vec3>& x, const std::vector<Mat3>&
   return s;
 }
 
+// Reference tangent of spin_stiffness: forward AD of spin_shape (left multiplicative seeds).
 template <int N>
-Eigen::MatrixXd spin_stiffness_n(const std::vector<Vec3>& x, const std::vector<Mat3>& R,
-                                 double xi, const Vec3& m) {
+Eigen::MatrixXd spin_stiffness_ad_n(const std::vector<Vec3>& x, const std::vector<Mat3>& R,
+                                    double xi, const Vec3& m) {
   std::array<Vec3, N> xa;
   std::array<Mat3, N> Ra;
   to_arrays<N>(x, R, xa, Ra);
@@ -558,6 +576,95 @@ Eigen::MatrixXd spin_stiffness_n(const std::vector<Vec3>& x, const std::vector<M
   Eigen::MatrixXd G(3 * N, 3 * N);
   for (int i = 0; i < 3 * N; ++i) G.row(i) = g(i).derivatives().transpose();
   return G;
+}
+
+// T(psi) and d[T(psi)^T v]/dpsi from one evaluation of the coefficients (the formulas of
+// so3::tangent and so3::tangent_transpose_derivative; one tan instead of two per node).
+inline void tangent_and_transpose_derivative(const Vec3& psi, const Vec3& v, Mat3& T, Mat3& Dt) {
+  const double t2 = psi.squaredNorm();
+  double c, d, dd;
+  so3::tangent_coefficients<double>(t2, c, d, dd);
+  const double dc = -d - t2 * dd;
+  const double pv = psi.dot(v);
+  const Mat3 pp = psi * psi.transpose();
+  T = c * Mat3::Identity() + d * pp - 0.5 * so3::skew<double>(psi);
+  Dt = (2.0 * dc) * (v * psi.transpose()) + (2.0 * dd * pv) * pp +
+       d * (pv * Mat3::Identity() + psi * v.transpose()) - 0.5 * so3::skew<double>(v);
+}
+
+template <int N>
+using SpinMat = Eigen::Matrix<double, 3 * N, 3 * N>;
+
+// Analytic spin stiffness: the derivative of g = spin^T m (spin_shape above) at fixed m.
+// With B_k = N_k T(Psi_k) Lambda_r^T and nu = T^{-T}(Psi) Lambda_r^T m, the work of m on the
+// section spin splits over the nodal spins and the spin of the reference triad:
+//   m.dtheta(xi) = sum_k g_k.dtheta_k + H.dtheta_r,  g_k = B_k^T nu,  H = m - sum_k g_k.
+// Varying g_k with dLambda_r = S(dtheta_r) Lambda_r, dPsi_k = T_k Lambda_r^T (dtheta_k -
+// dtheta_r), d[T^{-T}(Psi) u]/dPsi = D(Psi; u) and d[T_k^T v]/dPsi_k = Dt_k(v) gives, on the
+// augmented spins (dtheta_0 .. dtheta_{n-1}, dtheta_r),
+//   dg_k/dtheta_l = X_k B_l + delta_kl Lambda_r Dt_k(nu) B_k,      X_k = B_k^T D(Psi; mu),
+//   dg_k/dtheta_r = -sum_l dg_k/dtheta_l - S(g_k) + B_k^T T^{-T}(Psi) Lambda_r^T S(m),
+//   dH = -sum_k dg_k (m fixed),
+// and project_reference folds dtheta_r into the reference nodes (with the variation of P_J).
+template <int N>
+void spin_stiffness_fixed(const std::array<Mat3, N>& R, const double* Nv, const Vec3& m,
+                          SpinMat<N>& G) {
+  constexpr int n3 = 3 * N, na = 3 * N + 3;
+  constexpr int I = TriadInterpolation<N, double>::I, J = TriadInterpolation<N, double>::J;
+  const TriadInterpolation<N, double> ti(R);
+  const Mat3 LrT = ti.Lr.transpose();
+  Vec3 Psi = Vec3::Zero();
+  for (int k = 0; k < N; ++k) Psi += Nv[k] * ti.Psi[k];
+  const Vec3 mu = LrT * m;
+  const Mat3 TinvT = so3::tangent_inverse<double>(Psi).transpose();
+  const Vec3 nu = TinvT * mu;
+  const Mat3 Dmu = so3::tangent_inverse_transpose_derivative<double>(Psi, mu);
+  const Mat3 Y = TinvT * LrT * so3::skew<double>(m);
+  std::array<Mat3, N> B, X;
+  Eigen::Matrix<double, na, na> Ka;
+  Vec3 H = m;
+  for (int k = 0; k < N; ++k) {
+    Mat3 Tk, Dt;
+    tangent_and_transpose_derivative(ti.Psi[k], nu, Tk, Dt);
+    B[k] = Nv[k] * (Tk * LrT);
+    X[k] = B[k].transpose() * Dmu;
+    const Vec3 gk = B[k].transpose() * nu;
+    H -= gk;
+    Ka.template block<3, 3>(3 * k, 3 * k) = ti.Lr * Dt * B[k];
+    Ka.template block<3, 3>(3 * k, n3) = B[k].transpose() * Y - so3::skew<double>(gk);
+  }
+  for (int k = 0; k < N; ++k) {
+    Mat3 rowsum = Mat3::Zero();
+    for (int l = 0; l < N; ++l) {
+      Mat3 b = X[k] * B[l];
+      if (l == k) b += Ka.template block<3, 3>(3 * k, 3 * k);
+      Ka.template block<3, 3>(3 * k, 3 * l) = b;
+      rowsum += b;
+    }
+    Ka.template block<3, 3>(3 * k, n3) -= rowsum;
+  }
+  for (int l = 0; l <= N; ++l) {
+    Mat3 colsum = Mat3::Zero();
+    for (int k = 0; k < N; ++k) colsum += Ka.template block<3, 3>(3 * k, 3 * l);
+    Ka.template block<3, 3>(n3, 3 * l) = -colsum;
+  }
+  Mat3 PI = Mat3::Identity(), PJ = Mat3::Zero();
+  if constexpr (I != J) {
+    PJ = reference_projection_J(ti.phi, R[I]);
+    PI -= PJ;
+  }
+  project_reference<n3>(Ka, 3 * I, 3 * J, PI, PJ, R[I], ti.phi, H, G);
+}
+
+template <int N>
+void spin_stiffness_n(const std::vector<Vec3>& x, const std::vector<Mat3>& R, double xi,
+                      const Vec3& m, SpinMat<N>& G) {
+  std::array<Vec3, N> xa;
+  std::array<Mat3, N> Ra;
+  to_arrays<N>(x, R, xa, Ra);
+  double Nv[kMaxNodes], dN[kMaxNodes];
+  lagrange(N, xi, Nv, dN);
+  spin_stiffness_fixed<N>(Ra, Nv, m, G);
 }
 
 // Reference curvature K0 and strain Lambda0^T X0' at a point, from the same interpolation.
@@ -699,8 +806,36 @@ SectionKinematics SimoReissnerElement::section(const std::vector<Vec3>& x,
 Eigen::MatrixXd SimoReissnerElement::spin_stiffness(const std::vector<Vec3>& x,
                                                     const std::vector<Mat3>& R, double xi,
                                                     const Vec3& m) const {
+  return dispatch(impl_->n, [&](auto c) -> Eigen::MatrixXd {
+    SpinMat<decltype(c)::value> G;
+    spin_stiffness_n<decltype(c)::value>(x, R, xi, m, G);
+    return G;
+  });
+}
+
+void SimoReissnerElement::add_spin_stiffness(const std::vector<Vec3>& x,
+                                             const std::vector<Mat3>& R, double xi,
+                                             const Vec3& m, Eigen::Ref<Eigen::MatrixXd> tangent,
+                                             int offset) const {
+  const int n = impl_->n;
+  if (offset < 0 || tangent.rows() < offset + 6 * n || tangent.cols() < offset + 6 * n)
+    throw std::invalid_argument("SimoReissnerElement::add_spin_stiffness: tangent too small");
+  dispatch(n, [&](auto c) {
+    constexpr int N = decltype(c)::value;
+    SpinMat<N> G;
+    spin_stiffness_n<N>(x, R, xi, m, G);
+    for (int k = 0; k < N; ++k)
+      for (int l = 0; l < N; ++l)
+        tangent.template block<3, 3>(offset + 6 * k + 3, offset + 6 * l + 3) +=
+            G.template block<3, 3>(3 * k, 3 * l);
+  });
+}
+
+Eigen::MatrixXd SimoReissnerElement::spin_stiffness_ad(const std::vector<Vec3>& x,
+                                                       const std::vector<Mat3>& R, double xi,
+                                                       const Vec3& m) const {
   return dispatch(impl_->n,
-                  [&](auto c) { return spin_stiffness_n<decltype(c)::value>(x, R, xi, m); });
+                  [&](auto c) { return spin_stiffness_ad_n<decltype(c)::value>(x, R, xi, m); });
 }
 
 void SimoReissnerElement::reference_section(double xi, Vec3& position, Mat3& triad) const {

@@ -81,9 +81,19 @@ class SimoReissnerElement {
                             double xi) const;
   // Geometric stiffness of a moment m acting through the section at xi: the 3n x 3n matrix
   // d(sum_k spin_k^T m)/d(delta theta_j) at fixed m (the variation of the generalized shape
-  // functions; forward AD of their closed form). Row/column blocks are node rotations.
+  // functions, derived by hand). Row/column blocks are node rotations.
   Eigen::MatrixXd spin_stiffness(const std::vector<Vec3>& x, const std::vector<Mat3>& R,
                                  double xi, const Vec3& m) const;
+  // The same matrix added into the rotation blocks of an element tangent without a heap
+  // allocation: tangent(offset + 6k + 3.., offset + 6l + 3..) += G(3k.., 3l..).
+  // Throws std::invalid_argument if tangent is smaller than offset + 6n.
+  void add_spin_stiffness(const std::vector<Vec3>& x, const std::vector<Mat3>& R, double xi,
+                          const Vec3& m, Eigen::Ref<Eigen::MatrixXd> tangent,
+                          int offset = 0) const;
+  // Reference for tests and benchmarks: spin_stiffness by forward AD of the closed form of
+  // the spin shape functions.
+  Eigen::MatrixXd spin_stiffness_ad(const std::vector<Vec3>& x, const std::vector<Mat3>& R,
+                                    double xi, const Vec3& m) const;
   // Reference centroid and triad at xi, and the reference Jacobian |dX0/dxi| (ds = J dxi).
   void reference_section(double xi, Vec3& position, Mat3& triad) const;
   double reference_jacobian(double xi) const;
