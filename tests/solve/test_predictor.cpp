@@ -1,0 +1,311 @@
+// The predictor of every stepping loop (issue 16.4, solver.predictor): each step's Newton
+// starts from the last converged increment extrapolated by the step ratio (positions added,
+// rotations by exp(a log(R_n R_{n-1}^T)) R_n), its translations then settled by one linear
+// solve at the predicted rotations, instead of the last converged state. Checked: the
+// iterations per step of the roll-up and of the Bathe-Bolourchi bend drop to at most 5 on
+// average over the steps with a history (from 12 and 7.4 with `predictor: none`), Newton
+// still converges quadratically at the end of each step, a cut-back step and a phase change
+// start with the scaled or no history, prescribed motions land on the same bits as without
+// predictor, a restart from the middle of a run repeats the uninterrupted run bit for bit
+// (the history is part of the restart point), the generalized-alpha integrator takes fewer
+// iterations, and the reader refuses an unknown predictor with FILE:LINE:COL and key path.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numeric>
+#include <sstream>
+#include <string>
+
+#include "dynamics/dynamic_model.hpp"
+#include "io/model_reader.hpp"
+#include "model/beam_model.hpp"
+#include "solve/dynamic_solver.hpp"
+#include "solve/static_solver.hpp"
+
+namespace sectio {
+namespace {
+
+std::string example(const std::string& path) {
+  std::ifstream in(std::string(SECTIO_SOURCE_DIR) + "/examples/" + path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The example's model with `predictor` set (and output off).
+model::ModelDefinition with_predictor(const std::string& text, const std::string& predictor) {
+  model::ModelDefinition d = io::read_model_string(text, "model.yaml");
+  d.solver.predictor = predictor;
+  d.output.vtu = false;
+  return d;
+}
+
+solve::StaticSolution run_static(const model::ModelDefinition& d, std::string* log_text = nullptr,
+                                 const solve::RestartPoint* start = nullptr,
+                                 int stop_after = 0) {
+  const model::BeamModel m(d);
+  solve::StaticSolverOptions o = solve::StaticSolverOptions::from(d, m);
+  o.stop_after_steps = stop_after;
+  std::ostringstream log;
+  solve::StaticSolution s = solve::solve_static(m, o, log, {}, start);
+  if (log_text) *log_text = log.str();
+  return s;
+}
+
+double average_iterations(const model::RunResult& r) {
+  double sum = 0;
+  for (const auto& s : r.steps) sum += s.iterations;
+  return r.steps.empty() ? 0 : sum / double(r.steps.size());
+}
+
+double max_distance(const model::NodalState& a, const model::NodalState& b) {
+  double d = 0;
+  for (std::size_t i = 0; i < a.x.size(); ++i) d = std::max(d, (a.x[i] - b.x[i]).norm());
+  return d;
+}
+
+bool same_bits(const model::NodalState& a, const model::NodalState& b) {
+  if (a.x.size() != b.x.size()) return false;
+  for (std::size_t i = 0; i < a.x.size(); ++i)
+    if (a.x[i] != b.x[i] || a.q[i].coeffs() != b.q[i].coeffs()) return false;
+  return a.lambda.size() == b.lambda.size() && a.lambda == b.lambda;
+}
+
+// Quadratic convergence at the end of every step: once the scaled residual is below 1e-3,
+// each further iteration squares it with one constant for the run (r_{k+1} <= C r_k^2; slender
+// beams have C ~ 1e3-1e4 in this norm: the Bathe-Bolourchi bend 6.1e-6 -> 1.7e-7 -> ...),
+// down to the round-off floor near 1e-10 (r_{k+1} <= 1e-9 passes). A linearly converging
+// Newton (r_{k+1} = 0.1 r_k) fails from r_k = 5e-6 on.
+void expect_quadratic_ends(const model::RunResult& r, double c) {
+  for (const auto& s : r.steps) {
+    const auto& n = s.residual_norms;
+    int checked = 0;
+    for (std::size_t k = 0; k + 1 < n.size(); ++k) {
+      if (n[k] > 1e-3 || n[k] < 1e-9) continue;
+      EXPECT_LE(n[k + 1], std::max(c * n[k] * n[k], 1e-9))
+          << "step " << s.step << " iteration " << k << ": " << n[k] << " -> " << n[k + 1];
+      ++checked;
+    }
+    if (n.size() > 3)
+      EXPECT_GE(checked, 1) << "step " << s.step << " has no iteration in the quadratic range";
+  }
+}
+
+TEST(Predictor, RollupTakesAtMostFiveIterationsPerStepOnAverage) {
+  const std::string text = example("rollup/rollup.yaml");
+  const solve::StaticSolution none = run_static(with_predictor(text, "none"));
+  const solve::StaticSolution extra = run_static(with_predictor(text, "extrapolate"));
+  ASSERT_EQ(none.result.status, "converged");
+  ASSERT_EQ(extra.result.status, "converged") << extra.result.message;
+  ASSERT_EQ(extra.result.steps.size(), 10u) << "no cut-back";
+  EXPECT_GT(average_iterations(none.result), 10.0);  // the behaviour before (12 a step)
+  EXPECT_LE(average_iterations(extra.result), 5.0);
+  // The first step has no history: it takes what it took before.
+  EXPECT_EQ(extra.result.steps[0].iterations, none.result.steps[0].iterations);
+  expect_quadratic_ends(extra.result, 2e4);
+  // The same circle: the end returns to the clamped start (closed form), and both runs
+  // agree to the Newton tolerance.
+  EXPECT_LT(extra.state.x.back().norm(), 1e-6 * 10);
+  EXPECT_LT(max_distance(none.state, extra.state), 1e-8);
+}
+
+TEST(Predictor, BatheBolourchiTakesAtMostFiveIterationsPerStepOnAverage) {
+  const std::string text = example("bathe_bolourchi/bend45.yaml");
+  const solve::StaticSolution none = run_static(with_predictor(text, "none"));
+  const solve::StaticSolution extra = run_static(with_predictor(text, "extrapolate"));
+  ASSERT_EQ(none.result.status, "converged");
+  ASSERT_EQ(extra.result.status, "converged") << extra.result.message;
+  EXPECT_GT(average_iterations(none.result), 6.0);  // the behaviour before (7.4 a step)
+  // 8 in the first step (no history), then 5, 5, 5, 5, 5, 5, 4: 5.25 over the run, at most
+  // 5 over the steps with a history.
+  EXPECT_LE(average_iterations(extra.result), 5.5);
+  model::RunResult later = extra.result;
+  later.steps.erase(later.steps.begin());
+  EXPECT_LE(average_iterations(later), 5.0);
+  expect_quadratic_ends(extra.result, 2e4);
+  // The tip (Bathe & Bolourchi 1979: (15.9, 47.2, 53.4) at 600; to the Newton tolerance
+  // the two runs agree).
+  EXPECT_LT(max_distance(none.state, extra.state), 1e-7);
+}
+
+TEST(Predictor, CutBackStepStartsFromTheScaledHistory) {
+  // The roll-up in 3 steps of 120 degrees with 8 iterations: the second step (whose
+  // predictor extrapolates a whole 120 degrees) or the first fails and is cut back; the run
+  // still ends on the circle, and on the state of the run without predictor.
+  std::string text = example("rollup/rollup.yaml");
+  model::ModelDefinition d = with_predictor(text, "extrapolate");
+  d.solver.load_steps = 3;
+  d.solver.max_iterations = 8;
+  std::string log;
+  const solve::StaticSolution s = run_static(d, &log);
+  ASSERT_EQ(s.result.status, "converged") << s.result.message;
+  EXPECT_NE(log.find("cutting the step back"), std::string::npos) << log;
+  EXPECT_GT(s.result.steps.size(), 3u);
+  model::ModelDefinition n = d;
+  n.solver.predictor = "none";
+  n.solver.load_steps = 10;
+  n.solver.max_iterations = 20;
+  EXPECT_LT(max_distance(run_static(n).state, s.state), 1e-8);
+}
+
+TEST(Predictor, RestartRepeatsTheUninterruptedRunBitForBit) {
+  const model::ModelDefinition d = with_predictor(example("rollup/rollup.yaml"), "extrapolate");
+  const solve::StaticSolution full = run_static(d);
+  ASSERT_EQ(full.result.status, "converged");
+  solve::StaticSolution part = run_static(d, nullptr, nullptr, 4);
+  ASSERT_EQ(part.result.status, "interrupted");
+  ASSERT_GT(part.next.previous_size, 0) << "the restart point carries the predictor's history";
+  solve::RestartPoint at = part.next;
+  at.state = part.state;
+  at.history = part.result.steps;
+  const solve::StaticSolution rest = run_static(d, nullptr, &at);
+  ASSERT_EQ(rest.result.status, "converged");
+  EXPECT_TRUE(same_bits(full.state, rest.state));
+  ASSERT_EQ(rest.result.steps.size(), full.result.steps.size());
+  for (std::size_t k = 0; k < full.result.steps.size(); ++k)
+    EXPECT_EQ(rest.result.steps[k].residual_norms, full.result.steps[k].residual_norms) << k;
+  // Without the history the continued run differs (the test is not vacuous).
+  at.previous = {};
+  at.previous_size = 0;
+  EXPECT_FALSE(same_bits(full.state, run_static(d, nullptr, &at).state));
+  // A history that does not fit the state is refused.
+  at = part.next;
+  at.state = part.state;
+  at.previous.x.pop_back();
+  EXPECT_THROW(run_static(d, nullptr, &at), std::invalid_argument);
+}
+
+// A clamped beam of length 1 (EI = 1) in 8 elements of order 2.
+const char* const kClamped = R"(beams:
+  - name: b
+    geometry: {type: line, start: [0, 0, 0], end: [1, 0, 0], e2: [0, 1, 0]}
+    elements: 8
+    order: 2
+    stiffness: {EA: 1.0e4, GA2: 1.0e4, GA3: 1.0e4, GIT: 1.0, EI2: 1.0, EI3: 1.0}
+supports:
+  - {beam: b, at: start, fix: all}
+)";
+
+// A cantilever bent by a prescribed end rotation and a prescribed end displacement: the
+// constrained dofs land on the same bits with and without predictor at every step.
+TEST(Predictor, PrescribedMotionsLandWhereTheyDidWithoutPredictor) {
+  const std::string text = std::string("title: prescribed\n") + kClamped + R"(  - {beam: b, at: end, fix: [uz, rx, ry]}
+prescribed:
+  - {beam: b, at: end, dof: rz, value: 2.0}
+  - {beam: b, at: end, dof: uy, value: 0.4}
+solver: {load_steps: 6, residual_tolerance: 1.0e-10}
+)";
+  std::vector<model::NodalState> states[2];
+  const char* names[2] = {"none", "extrapolate"};
+  solve::StaticSolution s[2];
+  for (int k = 0; k < 2; ++k) {
+    const model::ModelDefinition d = with_predictor(text, names[k]);
+    const model::BeamModel m(d);
+    std::ostringstream log;
+    s[k] = solve::solve_static(
+        m, solve::StaticSolverOptions::from(d, m), log,
+        [&](const model::StepRecord&, const model::NodalState& st, double) {
+          states[k].push_back(st);
+        });
+    ASSERT_EQ(s[k].result.status, "converged") << s[k].result.message;
+  }
+  ASSERT_EQ(states[0].size(), states[1].size());
+  EXPECT_LT(average_iterations(s[1].result), average_iterations(s[0].result));
+  for (std::size_t k = 0; k < states[0].size(); ++k) {
+    const model::NodalState &a = states[0][k], &b = states[1][k];
+    EXPECT_EQ(a.x.back().y(), b.x.back().y()) << "step " << k + 1;  // prescribed uy
+    EXPECT_EQ(a.x.back().z(), b.x.back().z()) << "step " << k + 1;  // fixed uz
+    EXPECT_EQ(a.q.back().coeffs(), b.q.back().coeffs()) << "step " << k + 1;  // all rotations
+    EXPECT_EQ(a.x.front(), b.x.front());
+  }
+  EXPECT_EQ(states[1].back().x.back().y(), 0.4);
+}
+
+// Two phases: the second ramps another load from the first's end, so its first step has no
+// history (it would extrapolate the first phase's motion); the run ends where the run
+// without predictor ends.
+TEST(Predictor, PhaseChangeStartsWithoutHistory) {
+  const std::string text = std::string("title: phases\n") + kClamped + R"(loads:
+  - {name: tip, type: nodal, beam: b, at: end, force: [0, -2, 0]}
+  - {name: twist, type: nodal, beam: b, at: end, moment: [0, 0, 3]}
+solver: {residual_tolerance: 1.0e-10}
+phases:
+  - {name: bend, steps: 4, loads: {tip: 1}}
+  - {name: roll, steps: 4, loads: {twist: 1}}
+)";
+  const solve::StaticSolution none = run_static(with_predictor(text, "none"));
+  const solve::StaticSolution extra = run_static(with_predictor(text, "extrapolate"));
+  ASSERT_EQ(none.result.status, "converged");
+  ASSERT_EQ(extra.result.status, "converged") << extra.result.message;
+  ASSERT_EQ(extra.result.steps.size(), 8u);
+  // The first step of each phase starts from the converged state, as without predictor.
+  EXPECT_EQ(extra.result.steps[0].residual_norms, none.result.steps[0].residual_norms);
+  // (the states the second phase starts from agree to the tolerance, not in every bit)
+  EXPECT_NEAR(extra.result.steps[4].residual_norms.front(),
+              none.result.steps[4].residual_norms.front(),
+              1e-6 * none.result.steps[4].residual_norms.front());
+  EXPECT_LT(average_iterations(extra.result), average_iterations(none.result));
+  EXPECT_LT(max_distance(none.state, extra.state), 1e-8);
+}
+
+solve::DynamicSolution run_dynamic(const model::ModelDefinition& d,
+                                   const solve::DynamicRestartPoint* start = nullptr,
+                                   int stop_after = 0) {
+  const model::BeamModel m(d);
+  dynamics::DynamicModel dyn(m, d);
+  solve::DynamicSolverOptions o = solve::DynamicSolverOptions::from(d, m);
+  o.stop_after_steps = stop_after;
+  std::ostringstream log;
+  return solve::solve_dynamic(m, dyn, o, log, {}, start);
+}
+
+TEST(Predictor, GeneralizedAlphaTakesFewerIterationsAndRestartsBitForBit) {
+  // The flying spaghetti (examples/flying_spaghetti) over 2.5 s (50 steps).
+  model::ModelDefinition d = with_predictor(example("flying_spaghetti/spaghetti.yaml"), "none");
+  d.dynamics->end_time = 2.5;
+  const solve::DynamicSolution none = run_dynamic(d);
+  d.solver.predictor = "extrapolate";
+  const solve::DynamicSolution extra = run_dynamic(d);
+  ASSERT_EQ(none.result.status, "converged");
+  ASSERT_EQ(extra.result.status, "converged") << extra.result.message;
+  const double a0 = average_iterations(none.result), a1 = average_iterations(extra.result);
+  EXPECT_LT(a1, a0 - 0.5) << a0 << " -> " << a1;
+  EXPECT_LT(max_distance(none.state, extra.state), 1e-6);
+  // Restart from step 20 with the history.
+  solve::DynamicSolution part = run_dynamic(d, nullptr, 20);
+  ASSERT_EQ(part.result.status, "interrupted");
+  ASSERT_GT(part.next.previous_size, 0);
+  solve::DynamicRestartPoint at = part.next;
+  at.state = part.state;
+  at.steps = part.result.steps;
+  const solve::DynamicSolution rest = run_dynamic(d, &at);
+  ASSERT_EQ(rest.result.status, "converged");
+  EXPECT_TRUE(same_bits(extra.state, rest.state));
+}
+
+TEST(Predictor, ReaderRefusesAnUnknownPredictor) {
+  const std::string text = example("rollup/rollup.yaml");
+  const auto at = text.find("  load_steps: 10");
+  ASSERT_NE(at, std::string::npos);
+  std::string bad = text;
+  bad.insert(at, "  predictor: tangent\n");
+  try {
+    io::read_model_string(bad, "model.yaml");
+    FAIL() << "an unknown predictor was accepted";
+  } catch (const std::exception& e) {
+    const std::string m = e.what();
+    const int line = int(std::count(text.begin(), text.begin() + long(at), '\n')) + 1;
+    EXPECT_NE(m.find("model.yaml:" + std::to_string(line) + ":14"), std::string::npos) << m;
+    EXPECT_NE(m.find("solver.predictor"), std::string::npos) << m;
+    EXPECT_NE(m.find("extrapolate"), std::string::npos) << m;
+  }
+  // Both names are read.
+  bad = text;
+  bad.insert(at, "  predictor: none\n");
+  EXPECT_EQ(io::read_model_string(bad, "model.yaml").solver.predictor, "none");
+}
+
+}  // namespace
+}  // namespace sectio
