@@ -400,6 +400,8 @@ BeamModel::PartitionInfo BeamModel::partition_info() const {
   return info;
 }
 
+const Interaction& BeamModel::interaction(int i) const { return interactions_.at(i); }
+
 void BeamModel::interaction_output(const NodalState& state,
                                    std::vector<InteractionRecord>& interactions,
                                    std::vector<CouplingRecord>& couplings,
@@ -409,7 +411,9 @@ void BeamModel::interaction_output(const NodalState& state,
   auto ignore = [](const interaction::LocalSystem&) {};
   for (std::size_t i = 0; i < interactions_.size(); ++i) {
     InteractionRecord& r = interactions[i];
-    interactions_[i].assemble(state, false, ignore, &r);
+    // The record of the last assembly when it was at this state (issue 16.3: a converged
+    // step's record is that of Newton's last assembly), else one assembly without tangent.
+    if (!interactions_[i].cached_record(state, r)) interactions_[i].assemble(state, false, ignore, &r);
     // A phase's strength scales what the interaction does (records at strength 1 otherwise).
     const double s = strengths ? strengths->at(i) : 1.0;
     if (s == 1) continue;

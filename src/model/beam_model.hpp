@@ -127,6 +127,8 @@ class BeamModel {
   int num_loads() const { return static_cast<int>(load_entries_.size()); }
   int num_prescribed() const { return static_cast<int>(prescribed_.size()); }
   int num_interactions() const { return static_cast<int>(interactions_.size()); }
+  // Interaction i (model order), e.g. for its work counters.
+  const Interaction& interaction(int i) const;
 
   // Additive update of positions and left-multiplicative update of triads by dx (num_dofs).
   static void update(NodalState& state, const Eigen::VectorXd& dx, double scale = 1.0);

@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <sstream>
 
 #include "interaction/pair_search.hpp"
@@ -138,6 +140,17 @@ struct Interaction::Impl {
   std::vector<Group> fixed_groups;
   bool ranged = false;
   std::unique_ptr<SectionBeamInteraction> section_beam;  // ssip: section_beam
+  // The pair search's Verlet list (issue 16.3), kept between assemblies; assemble() is const
+  // and may be called from several threads, hence the lock.
+  mutable interaction::VerletPairs verlet;
+  mutable std::mutex verlet_mutex;
+  // The record of the last assembly over every pair and the state it was made at.
+  mutable std::mutex cache_mutex;
+  mutable bool cache_valid = false;
+  mutable std::vector<Vec3> cache_x;
+  mutable std::vector<Eigen::Quaterniond> cache_q;
+  mutable InteractionRecord cache_record;
+  mutable Interaction::Counters counters;
 
   const potential::SsipLaw& law(int ba, int bb) const {
     return *laws.at({class_a[ba], class_b[bb]});
@@ -326,6 +339,14 @@ Interaction::Interaction(const InteractionDefinition& d, const std::vector<BeamP
   double law_cutoff = std::numeric_limits<double>::infinity();
   for (const auto& [k, l] : im.laws) law_cutoff = std::min(law_cutoff, l->cutoff());
   im.cutoff = d.cutoff > 0 ? d.cutoff : law_cutoff;
+  // Verlet skin of the pair search: half the cutoff, at most half the median element length
+  // (a skin far beyond the elements would only add candidates).
+  if (std::isfinite(im.cutoff) && !im.participants.empty()) {
+    std::vector<double> lengths;
+    for (int ge : im.participants) lengths.push_back(elements[ge].element.reference_length());
+    std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
+    im.verlet.set_skin(0.5 * std::min(im.cutoff, lengths[lengths.size() / 2]));
+  }
   if (d.pairs == InteractionDefinition::Pairs::Within && d.range > 0) {
     im.ranged = true;
     im.build_ranged(beams[beam_ids[0]]);
@@ -336,6 +357,26 @@ Interaction::~Interaction() = default;
 Interaction::Interaction(Interaction&&) noexcept = default;
 
 const std::string& Interaction::name() const { return impl_->def.name; }
+
+Interaction::Counters Interaction::counters() const {
+  Counters c;
+  {
+    const std::lock_guard<std::mutex> lock(impl_->cache_mutex);
+    c = impl_->counters;
+  }
+  const std::lock_guard<std::mutex> lock(impl_->verlet_mutex);
+  const auto& v = impl_->verlet;
+  c.pair_search_calls = v.calls();
+  c.pair_searches = v.searches();
+  c.candidates = v.candidates();
+  c.skin = v.skin();
+  return c;
+}
+
+void Interaction::set_pair_search_skin(double skin) const {
+  const std::lock_guard<std::mutex> lock(impl_->verlet_mutex);
+  impl_->verlet.set_skin(skin);
+}
 
 double Interaction::assemble(const NodalState& state, bool want_tangent,
                              const std::function<void(const LocalSystem&)>& add,
@@ -400,13 +441,12 @@ double Interaction::assemble(const NodalState& state, bool want_tangent,
     std::vector<std::pair<int, int>> pairs;
     const bool within = im.def.pairs == InteractionDefinition::Pairs::Within;
     if (std::isfinite(im.cutoff)) {
-      std::vector<interaction::Box> boxes(np);
-      for (int k = 0; k < np; ++k) {
-        std::vector<Vec3> pts;
-        for (const auto& s : kin[im.participants[k]]) pts.push_back(s.position);
-        boxes[k] = interaction::bounding_box(pts, 0.5 * im.cutoff);
-      }
-      pairs = interaction::overlapping_pairs(boxes, [&](int i, int j) {
+      std::vector<std::vector<Vec3>> pts(np);
+      for (int k = 0; k < np; ++k)
+        for (const auto& s : kin[im.participants[k]]) pts[k].push_back(s.position);
+      // Through the Verlet list: the same pairs in the same order as a fresh search.
+      const std::lock_guard<std::mutex> lock(im.verlet_mutex);
+      pairs = im.verlet.find(pts, 0.5 * im.cutoff, [&](int i, int j) {
         return !within && im.beam_of[im.participants[i]] == im.beam_of[im.participants[j]];
       });
     } else {
@@ -448,13 +488,21 @@ double Interaction::assemble(const NodalState& state, bool want_tangent,
                 tasks.end());
   const int nt = int(tasks.size());
   std::vector<interaction::PairIntegration> info(nt);
-  std::vector<std::vector<interaction::SampleLoad>> la(record && !im.ranged ? nt : 0),
-      lb(record && !im.ranged ? nt : 0);
+  // A pass over every pair keeps its record for interaction output at the same state
+  // (cached_record): the record of a converged step is that of Newton's last assembly.
+  const bool full = !owned;
+  InteractionRecord kept;
+  InteractionRecord* rec = record ? record : full ? &kept : nullptr;
+  // Per-sample loads of a block's tasks, summed per (element, sample) in task order (side a,
+  // then side b) after each block.
+  const bool loads = rec && !im.ranged;
   // Pairs are integrated in parallel and added in task order, a block at a time: only one
   // block of 36 x 36 pair tangents is held (a 10,000-fibre network has 3.6e5 element pairs,
   // 3.8 GB of tangents), and the order of the sums, so the result bits, stays that of the
   // task list whatever the number of threads.
   constexpr int kBlock = 4096;
+  std::vector<std::vector<interaction::SampleLoad>> la(loads ? std::min(nt, kBlock) : 0),
+      lb(loads ? std::min(nt, kBlock) : 0), sum(loads ? els.size() : 0);
   std::vector<LocalSystem> out(std::min(nt, kBlock));
   double energy = 0;
   for (int begin = 0; begin < nt; begin += kBlock) {
@@ -475,14 +523,14 @@ double Interaction::assemble(const NodalState& state, bool want_tangent,
         ka = &ka_local;
         kb = &kb_local;
       }
-      if (!la.empty()) {
-        la[k].assign(ka->size(), {});
-        lb[k].assign(kb->size(), {});
+      if (loads) {
+        la[k - begin].assign(ka->size(), {});
+        lb[k - begin].assign(kb->size(), {});
       }
       info[k] = interaction::integrate_pairs(im.law(im.beam_of[t.ea], im.beam_of[t.eb]), views[t.ea],
                                              *ka, views[t.eb], *kb, terms, im.cutoff, want_tangent,
-                                             o, la.empty() ? nullptr : &la[k],
-                                             la.empty() ? nullptr : &lb[k]);
+                                             o, loads ? &la[k - begin] : nullptr,
+                                             loads ? &lb[k - begin] : nullptr);
       o.dofs = dofs_of(t.ea, t.eb);
     } catch (...) {
       errors.keep(k);
@@ -501,8 +549,26 @@ double Interaction::assemble(const NodalState& state, bool want_tangent,
       energy += o.energy;
       add(o);
     }
+    if (loads)
+      for (int k = begin; k < end; ++k)
+        for (int side = 0; side < 2; ++side) {
+          const int ge = side ? tasks[k].eb : tasks[k].ea;
+          auto& acc = sum[ge];
+          acc.resize(im.rule[ge].size());
+          const auto& src = side ? lb[k - begin] : la[k - begin];
+          for (std::size_t p = 0; p < src.size(); ++p) {
+            acc[p].energy += src[p].energy;
+            acc[p].force += src[p].force;
+            acc[p].moment += src[p].moment;
+          }
+        }
   }
-  if (record) {
+  {
+    const std::lock_guard<std::mutex> lock(im.cache_mutex);
+    ++im.counters.passes;
+  }
+  if (rec) {
+    InteractionRecord* const record = rec;
     record->name = im.def.name;
     record->energy = energy;
     record->element_pairs = nt;
@@ -514,26 +580,12 @@ double Interaction::assemble(const NodalState& state, bool want_tangent,
     record->energies.clear();
     record->beams.clear();
     if (!im.ranged) {
-      // Sum the per-task loads per (element, sample) and divide by the sample's own weight.
-      std::map<int, std::vector<interaction::SampleLoad>> sum;
-      for (int k = 0; k < nt; ++k) {
-        for (int side = 0; side < 2; ++side) {
-          const int ge = side ? tasks[k].eb : tasks[k].ea;
-          auto& acc = sum[ge];
-          acc.resize(im.rule[ge].size());
-          const auto& src = side ? lb[k] : la[k];
-          for (std::size_t p = 0; p < src.size(); ++p) {
-            acc[p].energy += src[p].energy;
-            acc[p].force += src[p].force;
-            acc[p].moment += src[p].moment;
-          }
-        }
-      }
+      // The per-task loads summed per (element, sample) above, divided by the sample's own
+      // weight.
       for (int ge : im.participants) {
-        const auto it = sum.find(ge);
         for (std::size_t p = 0; p < im.rule[ge].size(); ++p) {
           const double w = im.rule[ge][p].weight;
-          const interaction::SampleLoad l = it == sum.end() ? interaction::SampleLoad{} : it->second[p];
+          const interaction::SampleLoad l = sum[ge].empty() ? interaction::SampleLoad{} : sum[ge][p];
           record->points.push_back(kin[ge][p].position);
           record->energies.push_back(l.energy / w);
           record->forces.push_back(l.force / w);
@@ -543,7 +595,36 @@ double Interaction::assemble(const NodalState& state, bool want_tangent,
       }
     }
   }
+  if (full) {
+    const std::lock_guard<std::mutex> lock(im.cache_mutex);
+    im.cache_valid = true;
+    im.cache_x = state.x;
+    im.cache_q = state.q;
+    if (rec == &kept)
+      im.cache_record = std::move(kept);
+    else
+      im.cache_record = *rec;
+  }
   return energy;
+}
+
+namespace {
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+}  // namespace
+
+bool Interaction::cached_record(const NodalState& state, InteractionRecord& record) const {
+  const Impl& im = *impl_;
+  if (im.section_beam) return false;
+  const std::lock_guard<std::mutex> lock(im.cache_mutex);
+  if (!im.cache_valid || !same_bits(im.cache_x, state.x) || !same_bits(im.cache_q, state.q))
+    return false;
+  record = im.cache_record;
+  ++im.counters.records_reused;
+  return true;
 }
 
 }  // namespace sectio::model

@@ -56,6 +56,26 @@ class Interaction {
 
   const std::string& name() const;
 
+  // Work counters (issue 16.3). The pair search is a Verlet list with skin half the cutoff,
+  // at most half the median element length, searched again only when a sample point has
+  // moved more than half the skin; the pairs, so the results, are those of a fresh search
+  // at every assembly. passes: assemblies that integrated the pairs; records_reused:
+  // cached_record hits; pair_search_calls: assemblies that needed the pair search;
+  // pair_searches: candidate searches among them.
+  struct Counters {
+    int passes = 0, records_reused = 0, pair_search_calls = 0, pair_searches = 0;
+    std::size_t candidates = 0;
+    double skin = 0;
+  };
+  Counters counters() const;
+  // The record of the last assembly over every pair (no `owned`) if it was made at `state`
+  // (bitwise the same positions and rotations): the record assemble() would give there,
+  // without integrating again (Newton's last assembly is at the converged state). False
+  // (record untouched) otherwise, and for section-beam interactions.
+  bool cached_record(const NodalState& state, InteractionRecord& record) const;
+  // Another skin (0: a fresh search at every assembly, as before issue 16.3); for tests.
+  void set_pair_search_skin(double skin) const;
+
   // One contribution per element pair, over global dofs (6 per node), written through
   // `add` in a deterministic order. Returns the energy. With `owned` (per global element,
   // distributed runs) only pairs whose first element is owned are integrated.
