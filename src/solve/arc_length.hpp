@@ -51,12 +51,15 @@ struct ArcLengthOptions {
   // displacement of that dof reaches it (the last step lands on it).
   int control_dof = -1;
   std::optional<double> control_until;
-  // Predictor of the spherical constraint (issue 16.4): Extrapolate continues the last
-  // converged step (free dofs on the manifold, load factor, both scaled to the arc length,
-  // so the predictor lies on the sphere) without a factorization at the converged point;
-  // None, the first step of a phase, a landing on final_load_factor and displacement control
-  // take the tangent, oriented along the last step.
-  Predictor predictor = Predictor::Extrapolate;
+  // Predictor of the spherical constraint (issue 16.4): None (the default, and what
+  // solver.predictor leaves) takes the tangent, oriented along the last step. Extrapolate
+  // continues the last converged step (free dofs on the manifold, load factor, both scaled
+  // to the arc length, so the predictor lies on the sphere) without a factorization at the
+  // converged point: 20 % less CPU on snap_in, but on the shallow arch it halves the arc
+  // lengths after the limit point (136 steps instead of 74) and the path ends elsewhere, so
+  // it is not used by model files yet. The first step of a phase, a landing on
+  // final_load_factor and displacement control take the tangent in any case.
+  Predictor predictor = Predictor::None;
   // Divergence guard of the corrector (as NewtonOptions).
   double divergence_growth = 1e3;
   double max_increment = 0;

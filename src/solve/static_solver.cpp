@@ -78,7 +78,6 @@ StaticSolverOptions StaticSolverOptions::from(const model::SolverDefinition& d) 
   al.linear_solver = o.linear_solver;
   al.divergence_growth = d.divergence_growth;
   al.max_increment = d.max_increment;
-  al.predictor = o.predictor;
   return o;
 }
 
