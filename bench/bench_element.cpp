@@ -1,9 +1,11 @@
 // Element cost per call: energy, residual only, residual + analytic tangent (the default
 // path of SimoReissnerElement::residual) and residual + forward-AD tangent (the reference
 // kept in simo_reissner_element.cpp), for 2..5 nodes, in a realistic deformed state
-// (helical reference, large rotation, moderate strains).
+// (helical reference, large rotation, moderate strains); and the spin stiffness per sample
+// point, analytic against forward AD (issue 16.2).
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <random>
 
 #include "beam/reference_curve.hpp"
@@ -80,8 +82,38 @@ void BM_Energy(benchmark::State& st) {
   const Setup s = make(int(st.range(0)));
   for (auto _ : st) benchmark::DoNotOptimize(s.e->energy(s.x, s.R));
 }
+// Spin stiffness per sample point (issue 16.2): the analytic default, the add-into overload
+// (no heap allocation) and the forward-AD reference, cycling over 10 Gauss points of the
+// element with a nonzero moment.
+template <int Variant>
+void BM_SpinStiffness(benchmark::State& st) {
+  const Setup s = make(int(st.range(0)));
+  const int n6 = 6 * int(st.range(0));
+  std::array<double, 10> xi;
+  for (int i = 0; i < 10; ++i) xi[i] = -0.97 + 1.94 * i / 9.0;
+  const Vec3 m(0.3, -0.2, 0.5);
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n6, n6);
+  int i = 0;
+  for (auto _ : st) {
+    const double x = xi[i++ % 10];
+    if constexpr (Variant == 0) {
+      benchmark::DoNotOptimize(s.e->spin_stiffness(s.x, s.R, x, m).data());
+    } else if constexpr (Variant == 1) {
+      s.e->add_spin_stiffness(s.x, s.R, x, m, K);
+      benchmark::DoNotOptimize(K.data());
+    } else {
+      benchmark::DoNotOptimize(s.e->spin_stiffness_ad(s.x, s.R, x, m).data());
+    }
+  }
+}
+void BM_SpinStiffnessAnalytic(benchmark::State& st) { BM_SpinStiffness<0>(st); }
+void BM_SpinStiffnessAddInto(benchmark::State& st) { BM_SpinStiffness<1>(st); }
+void BM_SpinStiffnessAD(benchmark::State& st) { BM_SpinStiffness<2>(st); }
 }  // namespace
 
+BENCHMARK(BM_SpinStiffnessAnalytic)->Arg(2)->Arg(3)->Arg(5);
+BENCHMARK(BM_SpinStiffnessAddInto)->Arg(2)->Arg(3)->Arg(5);
+BENCHMARK(BM_SpinStiffnessAD)->Arg(2)->Arg(3)->Arg(5);
 BENCHMARK(BM_Energy)->DenseRange(2, 5);
 BENCHMARK(BM_Residual)->DenseRange(2, 5);
 BENCHMARK(BM_ResidualTangent)->DenseRange(2, 5);
