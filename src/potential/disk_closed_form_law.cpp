@@ -8,6 +8,7 @@
 namespace sectio::potential {
 
 namespace {
+constexpr const char* kOverlap = "disk small-gap law: sections overlap";
 LawValue from_jet(const Jet& j, bool want_hessian) {
   LawValue v;
   v.pi = j.v;
@@ -47,19 +48,45 @@ DiskLargeSeparationLaw DiskLargeSeparationLaw::from_sections(const section::Cros
                                 m2.area, beta(s2.shape), terms);
 }
 
+// The law as one formula over J = double (value), Jet1 (gradient) or Jet (Hessian).
+template <class J>
+J DiskLargeSeparationLaw::pi_as(const Vec3& R21, const Vec3& Psi21) const {
+  const std::array<J, 3> R = jet_R_as<J>(R21);
+  const J d2 = jet_dot(R, R);
+  J pi = jet_pow(d2, -0.5 * m_);  // d^-m
+  if (terms_ == 2) {
+    const std::array<J, 3> n2 = jet_axis2_as<J>(Psi21);
+    const J a2 = jet_dot(n2, R);
+    const J q = b1_ * (R[0] * R[0]) + b2_ * (a2 * a2);
+    pi = pi + (0.5 * m_ * m_ * (b1_ + b2_)) * jet_pow(d2, -0.5 * m_ - 1.0) -
+         (0.5 * m_ * (m_ + 2.0)) * (jet_pow(d2, -0.5 * m_ - 2.0) * q);
+  }
+  return C_ * pi;
+}
+
 LawValue DiskLargeSeparationLaw::evaluate(const Vec3& R21, const Vec3& Psi21,
                                           bool want_hessian) const {
-  const Jet3 R = jet_R(R21);
-  const Jet d2 = dot(R, R);
-  Jet pi = pow(d2, -0.5 * m_);  // d^-m
-  if (terms_ == 2) {
-    const Jet3 n2 = jet_axis2(Psi21);
-    const Jet a2 = dot(n2, R);
-    const Jet q = b1_ * (R[0] * R[0]) + b2_ * (a2 * a2);
-    pi = pi + (0.5 * m_ * m_ * (b1_ + b2_)) * pow(d2, -0.5 * m_ - 1.0) -
-         (0.5 * m_ * (m_ + 2.0)) * (pow(d2, -0.5 * m_ - 2.0) * q);
+  return evaluate(R21, Psi21, want_hessian ? Order::hessian : Order::gradient);
+}
+
+LawValue DiskLargeSeparationLaw::evaluate(const Vec3& R21, const Vec3& Psi21, Order order) const {
+  LawValue v;
+  if (order == Order::value) {
+    v.pi = pi_as<double>(R21, Psi21);
+  } else if (order == Order::gradient) {
+    const Jet1 j = pi_as<Jet1>(R21, Psi21);
+    v.pi = j.v;
+    v.gradient = j.g;
+  } else {
+    v = from_jet(pi_as<Jet>(R21, Psi21), true);
   }
-  return from_jet(C_ * pi, want_hessian);
+  return v;
+}
+
+// The reference: the second-order jet on every path (the code before the order paths).
+LawValue DiskLargeSeparationLaw::evaluate_reference(const Vec3& R21, const Vec3& Psi21,
+                                                    bool want_hessian) const {
+  return from_jet(pi_as<Jet>(R21, Psi21), want_hessian);
 }
 
 double DiskSmallGapLaw::gamma_factor(double m) {
@@ -141,18 +168,28 @@ void GapPowerSum::regularize(const GapRegularization& r) {
   at_reg = unregularized(reg.g_reg);
 }
 
-GapPowerSum::Value GapPowerSum::unregularized(double g) const {
+GapPowerSum::Value GapPowerSum::unregularized(double g, Order order) const {
   Value v;
-  for (const Power& p : powers) {
-    const double t = p.c * std::pow(g, p.e);
-    v.pi += t;
-    v.d1 += p.e * t / g;
-    v.d2 += p.e * (p.e - 1.0) * t / (g * g);
+  if (order == Order::value) {
+    for (const Power& p : powers) v.pi += p.c * std::pow(g, p.e);
+  } else if (order == Order::gradient) {
+    for (const Power& p : powers) {
+      const double t = p.c * std::pow(g, p.e);
+      v.pi += t;
+      v.d1 += p.e * t / g;
+    }
+  } else {
+    for (const Power& p : powers) {
+      const double t = p.c * std::pow(g, p.e);
+      v.pi += t;
+      v.d1 += p.e * t / g;
+      v.d2 += p.e * (p.e - 1.0) * t / (g * g);
+    }
   }
   return v;
 }
 
-GapPowerSum::Value GapPowerSum::of_gap(double g, const char* overlap) const {
+GapPowerSum::Value GapPowerSum::of_gap(double g, const char* overlap, Order order) const {
   using K = GapRegularization::Kind;
   if (reg.kind == K::None) {
     if (!(g > 0)) {
@@ -160,9 +197,9 @@ GapPowerSum::Value GapPowerSum::of_gap(double g, const char* overlap) const {
       m << overlap << " (gap " << g << " <= 0); a gap regularization g_reg continues the law there";
       throw std::domain_error(m.str());
     }
-    return unregularized(g);
+    return unregularized(g, order);
   }
-  if (g >= reg.g_reg) return unregularized(g);
+  if (g >= reg.g_reg) return unregularized(g, order);
   // Taylor continuation from g_reg: constant force (pi linear) or linear force (quadratic).
   const double dg = g - reg.g_reg;
   const Value& r = at_reg;
@@ -171,7 +208,7 @@ GapPowerSum::Value GapPowerSum::of_gap(double g, const char* overlap) const {
 }
 
 DiskSmallGapLaw::GapValue DiskSmallGapLaw::of_gap(double g) const {
-  return sum_.of_gap(g, "disk small-gap law: sections overlap");
+  return sum_.of_gap(g, kOverlap);
 }
 
 DiskSmallGapLaw::GapValue DiskSmallGapLaw::of_distance(double d) const {
@@ -182,21 +219,28 @@ DiskSmallGapLaw::GapValue DiskSmallGapLaw::of_distance(double d) const {
   return of_gap(d - Rsum_);
 }
 
-LawValue DiskSmallGapLaw::evaluate(const Vec3& R21, const Vec3&, bool want_hessian) const {
+LawValue DiskSmallGapLaw::evaluate(const Vec3& R21, const Vec3& Psi21, bool want_hessian) const {
+  return evaluate(R21, Psi21, want_hessian ? Order::hessian : Order::gradient);
+}
+
+LawValue DiskSmallGapLaw::evaluate(const Vec3& R21, const Vec3&, Order order) const {
   LawValue v;
+  const bool want_hessian = order == Order::hessian;
   const double d = R21.norm();
   if (d < d_core_) {  // polynomial in R21: no direction needed, finite at R21 = 0
     const double ds = d * d - d_core_ * d_core_, dpds = P1_ + P2_ * ds;
     v.pi = P0_ + P1_ * ds + 0.5 * P2_ * ds * ds;
+    if (order == Order::value) return v;
     v.gradient.head<3>() = 2.0 * dpds * R21;
     if (want_hessian)
       v.hessian.block<3, 3>(0, 0) =
           2.0 * dpds * Mat3::Identity() + 4.0 * P2_ * R21 * R21.transpose();
     return v;
   }
-  const GapValue f = of_gap(d - Rsum_);
-  const Vec3 n = R21 / d;
+  const GapValue f = sum_.of_gap(d - Rsum_, kOverlap, order);
   v.pi = f.pi;
+  if (order == Order::value) return v;
+  const Vec3 n = R21 / d;
   v.gradient.head<3>() = f.d1 * n;
   if (want_hessian) {
     const Mat3 nn = n * n.transpose();

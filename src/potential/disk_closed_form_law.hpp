@@ -66,10 +66,16 @@ class DiskLargeSeparationLaw : public SsipLaw {
                                               const section::CrossSection& s2,
                                               const MoleculePotential& phi, int terms = 2);
   std::string name() const override { return "disk_large_separation"; }
-  using SsipLaw::evaluate;
+  // Own paths: value in plain doubles, gradient by first-order jets, Hessian by second-order
+  // jets (one formula, pi_as); evaluate(bool) == evaluate(bool ? hessian : gradient).
   LawValue evaluate(const Vec3& R21, const Vec3& Psi21, bool want_hessian) const override;
+  LawValue evaluate(const Vec3& R21, const Vec3& Psi21, Order order) const override;
+  // Second-order jets on every path (the code before the order paths), for tests/benchmarks.
+  LawValue evaluate_reference(const Vec3& R21, const Vec3& Psi21, bool want_hessian) const;
 
  private:
+  template <class J>
+  J pi_as(const Vec3& R21, const Vec3& Psi21) const;
   double C_, m_, b1_, b2_;
   int terms_;
 };
@@ -89,10 +95,12 @@ struct GapPowerSum {
   Value at_reg;  // at g_reg
   // Sets reg (and at_reg); throws std::invalid_argument without a finite g_reg > 0.
   void regularize(const GapRegularization& r);
-  Value unregularized(double g) const;
+  // order = value: pi only (d1 = d2 = 0), gradient: pi and d1 (d2 = 0), hessian: all three
+  // (pi the same sum on every order; the Taylor continuation always fills all three).
+  Value unregularized(double g, Order order = Order::hessian) const;
   // Throws std::domain_error "<overlap>: ... (gap g <= 0) ..." for g <= 0 without a
   // regularization.
-  Value of_gap(double g, const char* overlap) const;
+  Value of_gap(double g, const char* overlap, Order order = Order::hessian) const;
 };
 
 class DiskSmallGapLaw : public SsipLaw {
@@ -113,8 +121,9 @@ class DiskSmallGapLaw : public SsipLaw {
   static double gamma_factor(double m);  // C_m above
   std::string name() const override { return "disk_small_gap"; }
   // Depends on d = |R21| only (orientation effects are outside its range of validity).
-  using SsipLaw::evaluate;
+  // Own paths: the value path sums the powers only, the gradient path adds d1 (no d2).
   LawValue evaluate(const Vec3& R21, const Vec3& Psi21, bool want_hessian) const override;
+  LawValue evaluate(const Vec3& R21, const Vec3& Psi21, Order order) const override;
 
   using GapValue = GapPowerSum::Value;  // pi and its first two derivatives in g (or in d)
   // pi(g) with the gap regularization (no core); throws std::domain_error for g <= 0

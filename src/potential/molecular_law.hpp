@@ -6,6 +6,8 @@
 // cross-section integrals of forces and moments (eqs. 41, 42) for verification of eq. (53).
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include "potential/molecule_potential.hpp"
@@ -103,5 +105,75 @@ Jet dot(const Jet3& a, const Jet3& b);
 // with the Rodrigues coefficients as everywhere-convergent power series in Psi.Psi.
 Jet3 jet_R(const Vec3& R21);
 Jet3 jet_axis2(const Vec3& Psi21);
+
+// First-order jet (value and gradient in q): the gradient paths (Order::gradient) of the
+// closed-form and tabulated laws. Its value and gradient arithmetic is Jet's, term for term,
+// so a formula written once as a template over J = double (Order::value), Jet1
+// (Order::gradient) and Jet (Order::hessian) gives bitwise the same value and gradient on
+// every path.
+struct Jet1 {
+  double v = 0;
+  Vec6 g = Vec6::Zero();
+  static Jet1 constant(double c) { Jet1 j; j.v = c; return j; }
+  static Jet1 variable(int i, double x) { Jet1 j; j.v = x; j.g(i) = 1; return j; }
+};
+inline Jet1 operator+(const Jet1& a, const Jet1& b) { return {a.v + b.v, a.g + b.g}; }
+inline Jet1 operator-(const Jet1& a, const Jet1& b) { return {a.v - b.v, a.g - b.g}; }
+inline Jet1 operator*(const Jet1& a, const Jet1& b) { return {a.v * b.v, a.v * b.g + b.v * a.g}; }
+inline Jet1 operator*(double s, const Jet1& a) { return {s * a.v, s * a.g}; }
+inline Jet1 operator+(double s, const Jet1& a) { return {a.v + s, a.g}; }
+inline Jet1 compose(const Jet1& a, double f, double df, double) { return {f, df * a.g}; }
+inline Jet1 pow(const Jet1& a, double p) {
+  const double f = std::pow(a.v, p);
+  return compose(a, f, p * f / a.v, 0.0);
+}
+// The plain-double "jet" (Order::value): the value alone.
+inline double compose(double, double f, double, double) { return f; }
+
+// Generic access for formulas templated on J in {double, Jet1, Jet}.
+template <class J>
+J jet_variable(int i, double x) {
+  if constexpr (std::is_same_v<J, double>) return x; else return J::variable(i, x);
+}
+template <class J>
+J jet_constant(double c) {
+  if constexpr (std::is_same_v<J, double>) return c; else return J::constant(c);
+}
+inline double& jet_value(double& x) { return x; }
+template <class J>
+double& jet_value(J& x) { return x.v; }
+inline double jet_value(const double& x) { return x; }
+template <class J>
+double jet_value(const J& x) { return x.v; }
+template <class J>
+J jet_pow(const J& a, double p) {
+  if constexpr (std::is_same_v<J, double>) return std::pow(a, p); else return pow(a, p);
+}
+template <class J>
+J jet_dot(const std::array<J, 3>& a, const std::array<J, 3>& b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+template <class J>
+std::array<J, 3> jet_R_as(const Vec3& R) {
+  return {jet_variable<J>(0, R(0)), jet_variable<J>(1, R(1)), jet_variable<J>(2, R(2))};
+}
+// n2 = Lambda(Psi21) e1 as jet_axis2 (the same arithmetic), for any J.
+template <class J>
+std::array<J, 3> jet_axis2_as(const Vec3& Psi) {
+  const std::array<J, 3> p = {jet_variable<J>(3, Psi(0)), jet_variable<J>(4, Psi(1)),
+                              jet_variable<J>(5, Psi(2))};
+  const J s = jet_dot(p, p);
+  auto series = [&](int offset) {
+    double f, df, d2f;
+    rodrigues_series(jet_value(s), offset, 40, f, df, d2f);
+    return compose(s, f, df, d2f);
+  };
+  const J c1 = series(1), c2 = series(2);
+  std::array<J, 3> n;
+  n[0] = 1.0 + c2 * (p[0] * p[0] - s);
+  n[1] = c1 * p[2] + c2 * (p[1] * p[0]);
+  n[2] = (-1.0) * (c1 * p[1]) + c2 * (p[2] * p[0]);
+  return n;
+}
 
 }  // namespace sectio::potential

@@ -22,11 +22,17 @@ QuadraticLaw::QuadraticLaw(const Mat3& C_R, const Mat3& C_Psi, const Vec3& R0, c
 }
 
 LawValue QuadraticLaw::evaluate(const Vec3& R21, const Vec3& Psi21, bool want_hessian) const {
+  return evaluate(R21, Psi21, want_hessian ? Order::hessian : Order::gradient);
+}
+
+LawValue QuadraticLaw::evaluate(const Vec3& R21, const Vec3& Psi21, Order order) const {
+  const bool want_hessian = order == Order::hessian;
   const Vec3 Rh = R21 - R0_;       // section 5.1
   const Vec3 Ph = Psi21 - Psi0_;   // additive offset, as the paper states
   const Vec3 gR = C_R_ * Rh, gP = C_Psi_ * Ph;
   LawValue v;
   v.pi = 0.5 * Rh.dot(gR) + 0.5 * Ph.dot(gP);  // eq. (63)
+  if (order == Order::value) return v;
   v.gradient << gR, gP;
   if (want_hessian) {
     v.hessian.setZero();
@@ -61,10 +67,13 @@ Vec6 LagrangeLaw::multipliers() const {
 }
 
 LawValue LagrangeLaw::evaluate(const Vec3& R21, const Vec3& Psi21, bool want_hessian) const {
-  LawValue v;
+  return evaluate(R21, Psi21, want_hessian ? Order::hessian : Order::gradient);
+}
+
+LawValue LagrangeLaw::evaluate(const Vec3& R21, const Vec3& Psi21, Order order) const {
+  LawValue v;  // the Hessian is zero (LawValue's default) on every order
   v.pi = multipliers().dot(constraint(R21, Psi21));  // eq. (68)
-  v.gradient = multipliers();
-  if (want_hessian) v.hessian.setZero();
+  if (order != Order::value) v.gradient = multipliers();
   return v;
 }
 

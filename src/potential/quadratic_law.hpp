@@ -20,8 +20,9 @@ class QuadraticLaw : public SsipLaw {
   QuadraticLaw(const Mat3& C_R, const Mat3& C_Psi, const Vec3& R0 = Vec3::Zero(),
                const Vec3& Psi0 = Vec3::Zero());
   std::string name() const override { return "quadratic"; }
-  using SsipLaw::evaluate;
+  // Own paths: Order::value fills no gradient, Order::gradient no Hessian.
   LawValue evaluate(const Vec3& R21, const Vec3& Psi21, bool want_hessian) const override;
+  LawValue evaluate(const Vec3& R21, const Vec3& Psi21, Order order) const override;
 
   const Mat3& C_R() const { return C_R_; }
   const Mat3& C_Psi() const { return C_Psi_; }
@@ -52,8 +53,9 @@ class LagrangeLaw : public SsipLaw {
   LagrangeLaw(const Vec3& lambda_R, const Vec3& lambda_Psi, const Vec3& R0 = Vec3::Zero(),
               const Vec3& Psi0 = Vec3::Zero());
   std::string name() const override { return "lagrange"; }
-  using SsipLaw::evaluate;
+  // Linear: value and gradient cost the same on every order, the Hessian is zero.
   LawValue evaluate(const Vec3& R21, const Vec3& Psi21, bool want_hessian) const override;
+  LawValue evaluate(const Vec3& R21, const Vec3& Psi21, Order order) const override;
 
   // Constraint values g = (R21 - R21^0, Psi21 - Psi21^0), eq. (65).
   Vec6 constraint(const Vec3& R21, const Vec3& Psi21) const;

@@ -86,6 +86,10 @@ void geometry(const Eigen::Matrix<S, 3, 1>& delta, const Eigen::Matrix<S, 3, 1>&
 
 }  // namespace
 
+namespace {
+constexpr const char* kTouch = "section_beam: the section touches or penetrates the partner beam";
+}  // namespace
+
 double SectionBeamLaw::prefactor(double k, double m, double rho1, double rho2) {
   if (!(m > 4.5)) throw std::invalid_argument("section_beam needs m > 4.5");
   const double n = m - 4.0;
@@ -122,7 +126,7 @@ SectionBeamLaw::SectionBeamLaw(const std::vector<Term>& terms, double rho1, doub
 }
 
 GapPowerSum::Value SectionBeamLaw::of_gap(double g) const {
-  return sum_.of_gap(g, "section_beam: the section touches or penetrates the partner beam");
+  return sum_.of_gap(g, kTouch);
 }
 
 double SectionBeamLaw::gap(const Vec3& c1, const Vec3& t1, const Vec3& p2, const Vec3& d2) const {
@@ -133,6 +137,30 @@ double SectionBeamLaw::gap(const Vec3& c1, const Vec3& t1, const Vec3& p2, const
 
 SectionBeamLaw::Value SectionBeamLaw::evaluate(const Vec3& c1, const Vec3& t1, const Vec3& p2,
                                                const Vec3& d2, bool want_hessian) const {
+  return evaluate(c1, t1, p2, d2, want_hessian ? Order::hessian : Order::gradient);
+}
+
+SectionBeamLaw::Value SectionBeamLaw::evaluate(const Vec3& c1, const Vec3& t1, const Vec3& p2,
+                                               const Vec3& d2, Order order) const {
+  if (order == Order::value) {  // the geometry without derivatives, the gap sum without d1, d2
+    // On an AD scalar with no derivatives (zero-size: no derivative work): Eigen then runs the
+    // same scalar arithmetic as on the AD paths (not its vectorized double kernels), so that the
+    // value is theirs bit for bit (in doubles it differs by round-off, which the cancellation
+    // in the gap amplifies to ~2e-14 relative).
+    using Plain = Eigen::AutoDiffScalar<Eigen::Matrix<double, 0, 1>>;
+    using V = Eigen::Matrix<Plain, 3, 1>;
+    const Vec3 delta = c1 - p2;
+    const V x = delta.cast<Plain>(), t = t1.cast<Plain>(), d = d2.cast<Plain>();
+    Plain G, R;
+    geometry<Plain>(x, t, d, R1_, R2_, eps_, G, R);
+    Value out;
+    const double g = G.value(), rf = R.value();
+    out.gap = g;
+    out.inv_R_star = 2.0 / (rf * rf);
+    out.pi = rf * sum_.of_gap(g, kTouch, Order::value).pi;
+    return out;
+  }
+  const bool want_hessian = order == Order::hessian;
   constexpr int N = 9;  // (delta = c1 - p2, t1, d2)
   using VN = Eigen::Matrix<double, N, 1>;
   using MN = Eigen::Matrix<double, N, N>;
@@ -188,7 +216,7 @@ SectionBeamLaw::Value SectionBeamLaw::evaluate(const Vec3& c1, const Vec3& t1, c
     Hg = P.transpose() * Hg9 * P;
     Hr = P.transpose() * Hr9 * P;
   }
-  const GapPowerSum::Value f = of_gap(g);
+  const GapPowerSum::Value f = sum_.of_gap(g, kTouch, order);
   out.gap = g;
   out.inv_R_star = 2.0 / (rf * rf);
   out.pi = rf * f.pi;

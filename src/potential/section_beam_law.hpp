@@ -60,6 +60,11 @@ class SectionBeamLaw {
   };
   Value evaluate(const Eigen::Vector3d& c1, const Eigen::Vector3d& t1, const Eigen::Vector3d& p2,
                  const Eigen::Vector3d& d2, bool want_hessian) const;
+  // Own paths: Order::value the geometry in doubles (no AD, gradient and Hessian zero),
+  // Order::gradient first-order AD, Order::hessian nested AD; the bool form forwards here
+  // (bool ? hessian : gradient).
+  Value evaluate(const Eigen::Vector3d& c1, const Eigen::Vector3d& t1, const Eigen::Vector3d& p2,
+                 const Eigen::Vector3d& d2, Order order) const;
   // The gap alone (cheap; for cutoffs and output).
   double gap(const Eigen::Vector3d& c1, const Eigen::Vector3d& t1, const Eigen::Vector3d& p2,
              const Eigen::Vector3d& d2) const;

@@ -61,23 +61,26 @@ void basis(double tau, double* B, double* dB, double* d2B) {
   d2B[3] = tau;
 }
 
-// Reduced coordinates as jets in q (header comment).
-std::array<Jet, 4> coordinate_jets(const Vec3& R21, const Vec3& Psi21) {
-  const Jet3 R = jet_R(R21);
-  const Jet3 n2 = jet_axis2(Psi21);
-  const Jet d2 = dot(R, R);
-  const Jet t = compose(d2, 0.5 * std::log(d2.v), 0.5 / d2.v, -0.5 / (d2.v * d2.v));
-  const Jet inv_d = pow(d2, -0.5);
-  const Jet a = R[0] * inv_d, b = dot(n2, R) * inv_d, c = n2[0];
-  const Jet den = (1.0 + (-1.0) * (a * a)) * (1.0 + (-1.0) * (b * b));
-  Jet w;  // undefined when a normal is parallel to R: pi does not depend on w there
-  if (den.v > 1e-14) w = (c - a * b) * pow(den, -0.5);
-  w.v = std::clamp(w.v, -1.0, 1.0);
+// Reduced coordinates as jets in q (header comment), for J = double (values only), Jet1
+// (with gradients) or Jet (with Hessians): the same arithmetic on each.
+template <class J>
+std::array<J, 4> coordinate_jets(const Vec3& R21, const Vec3& Psi21) {
+  const std::array<J, 3> R = jet_R_as<J>(R21);
+  const std::array<J, 3> n2 = jet_axis2_as<J>(Psi21);
+  const J d2 = jet_dot(R, R);
+  const double d2v = jet_value(d2);
+  const J t = compose(d2, 0.5 * std::log(d2v), 0.5 / d2v, -0.5 / (d2v * d2v));
+  const J inv_d = jet_pow(d2, -0.5);
+  const J a = R[0] * inv_d, b = jet_dot(n2, R) * inv_d, c = n2[0];
+  const J den = (1.0 + (-1.0) * (a * a)) * (1.0 + (-1.0) * (b * b));
+  J w{};  // undefined when a normal is parallel to R: pi does not depend on w there
+  if (jet_value(den) > 1e-14) w = (c - a * b) * jet_pow(den, -0.5);
+  jet_value(w) = std::clamp(jet_value(w), -1.0, 1.0);
   // Polar angles of the normals about R: pi is smooth in (theta1, theta2, w) (terms
   // theta^k cos(k phi) = theta^k T_k(w)), but not in a = cos(theta1) near a = +-1.
-  auto angle = [](const Jet& x) {
-    const double v = std::clamp(x.v, -1.0, 1.0), s2 = std::max(1e-300, 1 - v * v);
-    if (s2 < 1e-14) return Jet::constant(std::acos(v));
+  auto angle = [](const J& x) {
+    const double v = std::clamp(jet_value(x), -1.0, 1.0), s2 = std::max(1e-300, 1 - v * v);
+    if (s2 < 1e-14) return jet_constant<J>(std::acos(v));
     return compose(x, std::acos(v), -1 / std::sqrt(s2), -v / (s2 * std::sqrt(s2)));
   };
   return {t, angle(a), angle(b), w};
@@ -85,8 +88,7 @@ std::array<Jet, 4> coordinate_jets(const Vec3& R21, const Vec3& Psi21) {
 }  // namespace
 
 std::array<double, 4> TabulatedLaw::coordinates(const Vec3& R21, const Vec3& Psi21) {
-  const auto j = coordinate_jets(R21, Psi21);
-  return {j[0].v, j[1].v, j[2].v, j[3].v};
+  return coordinate_jets<double>(R21, Psi21);
 }
 
 namespace {
@@ -281,8 +283,28 @@ double TabulatedLaw::spline(const std::array<double, 4>& y, double* grad, double
 }
 
 LawValue TabulatedLaw::evaluate(const Vec3& R21, const Vec3& Psi21, bool want_hessian) const {
+  return evaluate(R21, Psi21, want_hessian ? Order::hessian : Order::gradient);
+}
+
+// Value: the coordinates in doubles and the spline's value; gradient: first-order jets and
+// the spline's gradient; Hessian: second-order jets, the spline's Hessian.
+LawValue TabulatedLaw::evaluate(const Vec3& R21, const Vec3& Psi21, Order order) const {
+  if (order == Order::value) {
+    LawValue out;
+    const std::array<double, 4> y = coordinate_jets<double>(R21, Psi21);
+    if (y[0] > hi_[0]) return out;  // beyond the table: treated as zero (cutoff)
+    out.pi = std::exp(-power_ * y[0]) * spline(y, nullptr, nullptr);
+    return out;
+  }
+  if (order == Order::gradient) return evaluate_as<Jet1>(R21, Psi21);
+  return evaluate_as<Jet>(R21, Psi21);
+}
+
+template <class J>
+LawValue TabulatedLaw::evaluate_as(const Vec3& R21, const Vec3& Psi21) const {
+  constexpr bool want_hessian = std::is_same_v<J, Jet>;
   LawValue out;
-  const std::array<Jet, 4> y = coordinate_jets(R21, Psi21);
+  const std::array<J, 4> y = coordinate_jets<J>(R21, Psi21);
   if (y[0].v > hi_[0]) return out;  // beyond the table: treated as zero (cutoff)
   const std::array<double, 4> yv = {y[0].v, y[1].v, y[2].v, y[3].v};
   double g[4], H[16];
@@ -293,7 +315,7 @@ LawValue TabulatedLaw::evaluate(const Vec3& R21, const Vec3& Psi21, bool want_he
   for (int k = 0; k < 4; ++k) F[k] = E * (g[k] - (k == 0 ? p * S : 0.0));
   out.pi = E * S;
   for (int k = 0; k < 4; ++k) out.gradient += F[k] * y[k].g;
-  if (want_hessian) {
+  if constexpr (want_hessian) {
     for (int k = 0; k < 4; ++k) {
       out.hessian += F[k] * y[k].H;
       for (int l = 0; l < 4; ++l) {
@@ -307,6 +329,14 @@ LawValue TabulatedLaw::evaluate(const Vec3& R21, const Vec3& Psi21, bool want_he
     out.hessian = (0.5 * (out.hessian + out.hessian.transpose())).eval();
   }
   return out;
+}
+
+// The reference: second-order jets on every path (the code before the order paths).
+LawValue TabulatedLaw::evaluate_reference(const Vec3& R21, const Vec3& Psi21,
+                                          bool want_hessian) const {
+  LawValue v = evaluate_as<Jet>(R21, Psi21);
+  if (!want_hessian) v.hessian.setZero();
+  return v;
 }
 
 double TabulatedLaw::cutoff() const { return std::exp(hi_[0]); }

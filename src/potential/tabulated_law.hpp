@@ -50,8 +50,12 @@ class TabulatedLaw : public SsipLaw {
   std::string to_json_text() const;
 
   std::string name() const override { return "tabulated"; }
-  using SsipLaw::evaluate;
+  // Own paths: value in doubles (no derivatives of the coordinates or the spline), gradient
+  // by first-order jets, Hessian by second-order jets; evaluate(bool) forwards to them.
   LawValue evaluate(const Vec3& R21, const Vec3& Psi21, bool want_hessian) const override;
+  LawValue evaluate(const Vec3& R21, const Vec3& Psi21, Order order) const override;
+  // Second-order jets on every path (the code before the order paths), for tests/benchmarks.
+  LawValue evaluate_reference(const Vec3& R21, const Vec3& Psi21, bool want_hessian) const;
   double cutoff() const override;
 
   std::size_t sample_count() const { return values_.size(); }
@@ -66,6 +70,8 @@ class TabulatedLaw : public SsipLaw {
   double power_ = 0;
   std::vector<double> values_;  // node values g, row-major (t, a, b, w)
   std::vector<double> coef_;    // B-spline coefficients, (n+2) per axis
+  template <class J>
+  LawValue evaluate_as(const Vec3& R21, const Vec3& Psi21) const;  // J = Jet1 or Jet
 };
 
 }  // namespace sectio::potential

@@ -20,6 +20,7 @@
 #include "potential/molecular_law.hpp"
 #include "potential/quadratic_law.hpp"
 #include "potential/sampled_potential.hpp"
+#include "smooth_test_law.hpp"
 #include "so3/so3.hpp"
 
 using namespace sectio;
@@ -208,9 +209,7 @@ TEST(LawKernels, GradedLawUsesTheKernelWithTheSameSelection) {
 
 TEST(LawKernels, OrderDefaultForwardsToTheBoolForm) {
   // A law that implements only evaluate(bool) answers every order through it.
-  Mat3 CR;
-  CR << 2.0, 0.3, 0.0, 0.3, 1.0, 0.1, 0.0, 0.1, 1.5;
-  const QuadraticLaw law(CR, 0.5 * CR, Vec3(0.1, 0.0, 0.0), Vec3(0.0, 0.1, 0.0));
+  const potential::testing::SmoothTestLaw law;
   const SsipLaw& base = law;
   const Vec3 R(0.1, 0.2, -0.3), Psi(0.2, 0.1, 0.4);
   const LawValue full = law.evaluate(R, Psi, true);
