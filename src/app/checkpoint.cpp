@@ -67,10 +67,11 @@ json previous_json(const model::NodalState& previous, double size) {
           {"multipliers", values(previous.lambda)}};
 }
 
-void read_previous(const json& r, model::NodalState& previous, double& size) {
-  if (!r.contains("previous")) return;
-  previous = state_of(r.at("previous"));
-  size = r.at("previous").at("step_size").get<double>();
+void read_previous(const json& r, model::NodalState& previous, double& size,
+                   const char* key = "previous") {
+  if (!r.contains(key)) return;
+  previous = state_of(r.at(key));
+  size = r.at(key).at("step_size").get<double>();
 }
 
 json read_json(const std::string& path) {
@@ -115,6 +116,8 @@ json restart_block(const solve::RestartPoint& p, const std::string& model_hash) 
   if (p.residual_norm >= 0) r["residual_norm"] = p.residual_norm;
   // The predictor's last converged increment (issue 16.4): the state before it.
   if (p.previous_size > 0) r["previous"] = previous_json(p.previous, p.previous_size);
+  // The one before it (the quadratic extrapolation of load stepping).
+  if (p.older_size > 0) r["older"] = previous_json(p.older, p.older_size);
   // Phases and arc length: where the run is, and what orients the next predictor.
   if (p.phase > 0) r["phase"] = p.phase;
   if (p.arc0 > 0) {
@@ -219,6 +222,7 @@ SavedRun read_saved_run(const std::string& out_dir, const std::string& model_has
       p.residual_norm = r.value("residual_norm", -1.0);
       p.phase = r.value("phase", 0);
       read_previous(r, p.previous, p.previous_size);
+      read_previous(r, p.older, p.older_size, "older");
       if (r.contains("arc0")) {
         p.arc0 = r.at("arc0").get<double>();
         p.direction = vector_of(r.at("direction").get<std::vector<double>>());

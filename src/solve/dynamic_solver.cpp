@@ -278,7 +278,10 @@ DynamicSolution solve_dynamic(const model::BeamModel& model, dynamics::DynamicMo
                                                              h_try / previous_h,
                                                              model.constrained(), prescribed));
       prescribed.resize(0);
-      newton.settle_translations(trial, NewtonTarget{lambda_new * model.external_load()}, &extra);
+      // No settle solve here (Newton::settle_translations): the steps are small and inertia
+      // keeps the extrapolated chords short, so it saves fewer iterations than it costs
+      // (flying spaghetti, per step: 3.06 iterations + the settle = 4.06 factorizations and
+      // 5.06 assemblies with it, 3.82 and 4.82 without; 4.0 and 5.0 with predictor: none).
     }
     NewtonReport rep = newton.run(trial, lambda_new, prescribed, &extra);
     if (rep.outcome == Outcome::Converged) {

@@ -199,13 +199,17 @@ std::string load_stepping(const model::BeamModel& model, const StaticSolverOptio
                                      ? model.prescribed_increment(lambda, target)
                                      : model.prescribed_increment(phase.at(lambda), loading);
     // Predictor: the last converged increment of this phase, scaled to this step (also
-    // after a cut-back); it imposes the prescribed increment itself. The first step of a run
-    // or phase has no history and starts from the converged state.
+    // after a cut-back), quadratic through the last three states once there are three (the
+    // Bathe-Bolourchi bend: 5 -> 4 iterations a step); it imposes the prescribed increment
+    // itself. The first step of a run or phase has no history and starts from the
+    // converged state.
     if (options.predictor == Predictor::Extrapolate && at.previous_size > 0) {
       model::BeamModel::update(trial,
-                               extrapolated_increment(at.previous, at.state,
-                                                      (target - lambda) / at.previous_size,
-                                                      model.constrained(), prescribed));
+                               extrapolated_increment(
+                                   at.previous, at.state, (target - lambda) / at.previous_size,
+                                   model.constrained(), prescribed,
+                                   at.older_size > 0 ? &at.older : nullptr,
+                                   at.older_size / at.previous_size));
       prescribed.resize(0);
       // (then the translations at the predicted rotations: Newton::settle_translations)
       if (phase.uniform)
@@ -224,6 +228,8 @@ std::string load_stepping(const model::BeamModel& model, const StaticSolverOptio
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (rep.outcome == Outcome::Converged) {
       ++at.step;
+      at.older_size = at.previous_size;
+      at.older = std::move(at.previous);
       at.previous_size = target - lambda;
       lambda = target;
       at.previous = std::move(at.state);
@@ -324,6 +330,7 @@ StaticSolution solve_static(const model::BeamModel& model, const StaticSolverOpt
                                   " coupling multipliers, the model " +
                                   std::to_string(model.num_multipliers()));
     check_predictor_history(start->state, start->previous, start->previous_size);
+    check_predictor_history(start->state, start->older, start->older_size);
     at = *start;
     first_phase = std::size_t(start->phase);
     sol.result.steps = start->history;
@@ -360,6 +367,8 @@ StaticSolution solve_static(const model::BeamModel& model, const StaticSolverOpt
       at.control_sign = 0;
       at.previous = {};  // the predictor starts afresh: the phase ramps other loads
       at.previous_size = 0;
+      at.older = {};
+      at.older_size = 0;
     }
     at.phase = int(k);
     if (!phase.name.empty())

@@ -19,16 +19,32 @@ Predictor predictor_named(const std::string& name) {
 Eigen::VectorXd extrapolated_increment(const model::NodalState& previous,
                                        const model::NodalState& now, double a,
                                        const std::vector<bool>& constrained,
-                                       const Eigen::VectorXd& prescribed) {
+                                       const Eigen::VectorXd& prescribed,
+                                       const model::NodalState* older, double b) {
   const Eigen::Index nodes = Eigen::Index(now.x.size()), nodal = 6 * nodes;
   Eigen::VectorXd dx = Eigen::VectorXd::Zero(Eigen::Index(constrained.size()));
+  const bool quadratic = older && b > 0 && older->x.size() == now.x.size();
+  // a d1 + c (d1 - d0 / b): c = 0 for the linear extrapolation.
+  const double c = quadratic ? a * (a + 1) / (1 + b) : 0;
   for (Eigen::Index n = 0; n < nodes; ++n) {
-    dx.segment<3>(6 * n) = a * (now.x[n] - previous.x[n]);
-    dx.segment<3>(6 * n + 3) =
-        a * so3::rotation_vector_from_quaternion(now.q[n] * previous.q[n].conjugate());
+    const Eigen::Vector3d d1 = now.x[n] - previous.x[n];
+    const Eigen::Vector3d p1 =
+        so3::rotation_vector_from_quaternion(now.q[n] * previous.q[n].conjugate());
+    dx.segment<3>(6 * n) = a * d1;
+    dx.segment<3>(6 * n + 3) = a * p1;
+    if (!quadratic) continue;
+    const Eigen::Vector3d d0 = previous.x[n] - older->x[n];
+    const Eigen::Vector3d p0 =
+        so3::rotation_vector_from_quaternion(previous.q[n] * older->q[n].conjugate());
+    dx.segment<3>(6 * n) += c * (d1 - d0 / b);
+    dx.segment<3>(6 * n + 3) += c * (p1 - p0 / b);
   }
-  if (now.lambda.size() == dx.size() - nodal && previous.lambda.size() == now.lambda.size())
+  if (now.lambda.size() == dx.size() - nodal && previous.lambda.size() == now.lambda.size()) {
     dx.tail(now.lambda.size()) = a * (now.lambda - previous.lambda);
+    if (quadratic && older->lambda.size() == now.lambda.size())
+      dx.tail(now.lambda.size()) +=
+          c * ((now.lambda - previous.lambda) - (previous.lambda - older->lambda) / b);
+  }
   for (Eigen::Index g = 0; g < dx.size(); ++g)
     if (constrained[g]) dx(g) = prescribed.size() ? prescribed(g) : 0.0;
   return dx;

@@ -30,10 +30,15 @@ Predictor predictor_named(const std::string& name);
 // Constrained dofs take `prescribed` (this step's exact increment of the supports and
 // prescribed motions) instead, so they land bit for bit where the step without predictor
 // puts them.
+// With `older` (the state before `previous`, its step `b` times the last one), the
+// extrapolation is quadratic in the load factor through the three states (Lagrange, in the
+// increments d1 = now - previous, d0 = previous - older: a d1 + a(a+1)/(1+b) (d1 - d0/b)),
+// rotations alike with the spatial rotation vectors of the two increments.
 Eigen::VectorXd extrapolated_increment(const model::NodalState& previous,
                                        const model::NodalState& now, double a,
                                        const std::vector<bool>& constrained,
-                                       const Eigen::VectorXd& prescribed);
+                                       const Eigen::VectorXd& prescribed,
+                                       const model::NodalState* older = nullptr, double b = 0);
 
 // A restart's predictor history: throws std::invalid_argument unless `size` is 0 (none) or
 // positive with `previous` of the saved state's shape.
@@ -93,6 +98,10 @@ struct RestartPoint {
   // step's load-factor increment (0: none, at the start of a run or phase).
   model::NodalState previous;
   double previous_size = 0;
+  // The state before `previous` and the step between them (0: none), for the quadratic
+  // extrapolation of load stepping.
+  model::NodalState older;
+  double older_size = 0;
   double load_factor = 0;
   int step = 0;
   double step_size = 0;

@@ -1,9 +1,10 @@
 // The predictor of every stepping loop (issue 16.4, solver.predictor): each step's Newton
 // starts from the last converged increment extrapolated by the step ratio (positions added,
-// rotations by exp(a log(R_n R_{n-1}^T)) R_n), its translations then settled by one linear
-// solve at the predicted rotations, instead of the last converged state. Checked: the
+// rotations by exp(a log(R_n R_{n-1}^T)) R_n; in load stepping quadratic through the last
+// three states once there are three), its translations then settled by one linear solve at
+// the predicted rotations (statics), instead of the last converged state. Checked: the
 // iterations per step of the roll-up and of the Bathe-Bolourchi bend drop to at most 5 on
-// average over the steps with a history (from 12 and 7.4 with `predictor: none`), Newton
+// average over the whole run (from 12 and 7.4 with `predictor: none`), Newton
 // still converges quadratically at the end of each step, a cut-back step and a phase change
 // start with the scaled or no history, prescribed motions land on the same bits as without
 // predictor, a restart from the middle of a run repeats the uninterrupted run bit for bit
@@ -118,12 +119,13 @@ TEST(Predictor, BatheBolourchiTakesAtMostFiveIterationsPerStepOnAverage) {
   ASSERT_EQ(none.result.status, "converged");
   ASSERT_EQ(extra.result.status, "converged") << extra.result.message;
   EXPECT_GT(average_iterations(none.result), 6.0);  // the behaviour before (7.4 a step)
-  // 8 in the first step (no history), then 5, 5, 5, 5, 5, 5, 4: 5.25 over the run, at most
-  // 5 over the steps with a history.
-  EXPECT_LE(average_iterations(extra.result), 5.5);
+  // 8 in the first step (no history), 5 in the second (linear extrapolation), then 4 in
+  // each (quadratic through the last three states): 4.625 over the run (5.25 with the
+  // linear extrapolation only).
+  EXPECT_LE(average_iterations(extra.result), 5.0);
   model::RunResult later = extra.result;
-  later.steps.erase(later.steps.begin());
-  EXPECT_LE(average_iterations(later), 5.0);
+  later.steps.erase(later.steps.begin(), later.steps.begin() + 2);
+  EXPECT_LE(average_iterations(later), 4.0);
   expect_quadratic_ends(extra.result, 2e4);
   // The tip (Bathe & Bolourchi 1979: (15.9, 47.2, 53.4) at 600; to the Newton tolerance
   // the two runs agree).
@@ -150,13 +152,17 @@ TEST(Predictor, CutBackStepStartsFromTheScaledHistory) {
   EXPECT_LT(max_distance(run_static(n).state, s.state), 1e-8);
 }
 
-TEST(Predictor, RestartRepeatsTheUninterruptedRunBitForBit) {
-  const model::ModelDefinition d = with_predictor(example("rollup/rollup.yaml"), "extrapolate");
+// A run stopped after 4 steps and restarted from its restart point ends on the bits of the
+// uninterrupted run; without the history (`older`: only its second state, that of the
+// quadratic extrapolation) it does not, and a history that does not fit is refused.
+void expect_restart_bitwise(const std::string& path, bool older) {
+  const model::ModelDefinition d = with_predictor(example(path), "extrapolate");
   const solve::StaticSolution full = run_static(d);
   ASSERT_EQ(full.result.status, "converged");
   solve::StaticSolution part = run_static(d, nullptr, nullptr, 4);
   ASSERT_EQ(part.result.status, "interrupted");
-  ASSERT_GT(part.next.previous_size, 0) << "the restart point carries the predictor's history";
+  ASSERT_GT(older ? part.next.older_size : part.next.previous_size, 0)
+      << "the restart point carries the predictor's history";
   solve::RestartPoint at = part.next;
   at.state = part.state;
   at.history = part.result.steps;
@@ -167,14 +173,28 @@ TEST(Predictor, RestartRepeatsTheUninterruptedRunBitForBit) {
   for (std::size_t k = 0; k < full.result.steps.size(); ++k)
     EXPECT_EQ(rest.result.steps[k].residual_norms, full.result.steps[k].residual_norms) << k;
   // Without the history the continued run differs (the test is not vacuous).
-  at.previous = {};
-  at.previous_size = 0;
+  if (older) {
+    at.older = {};  // the next step extrapolates linearly
+    at.older_size = 0;
+  } else {
+    at.previous = {};
+    at.previous_size = 0;
+  }
   EXPECT_FALSE(same_bits(full.state, run_static(d, nullptr, &at).state));
   // A history that does not fit the state is refused.
   at = part.next;
   at.state = part.state;
-  at.previous.x.pop_back();
+  (older ? at.older : at.previous).x.pop_back();
   EXPECT_THROW(run_static(d, nullptr, &at), std::invalid_argument);
+}
+
+TEST(Predictor, RestartRepeatsTheUninterruptedRunBitForBit) {
+  expect_restart_bitwise("rollup/rollup.yaml", false);
+}
+
+// The quadratic extrapolation's second history state is part of the restart point too.
+TEST(Predictor, QuadraticHistoryRestartsBitForBit) {
+  expect_restart_bitwise("bathe_bolourchi/bend45.yaml", true);
 }
 
 // A clamped beam of length 1 (EI = 1) in 8 elements of order 2.
