@@ -3,8 +3,12 @@
 // closed-form disk law, and the tabulated law against the quadrature law it replaces.
 #include <benchmark/benchmark.h>
 
+#include <stdexcept>
+
 #include "potential/disk_closed_form_law.hpp"
 #include "potential/molecular_law.hpp"
+#include "potential/quadratic_law.hpp"
+#include "potential/section_beam_law.hpp"
 #include "potential/tabulated_law.hpp"
 
 using namespace sectio;
@@ -77,3 +81,73 @@ static void BM_DiskClosedFormLargeSeparation(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(law.evaluate(kR, kPsi, true));
 }
 BENCHMARK(BM_DiskClosedFormLargeSeparation);
+
+// Issue 16.1: cost of the three order paths (value, value + gradient, value + gradient +
+// Hessian) per law, through the SsipLaw interface as the interaction code calls it, and the
+// previous code (second-order jets on every path: evaluate_reference) where there is one.
+// Args: law (0 large separation, 1 small gap LJ regularized, 2 tabulated, 3 quadratic,
+// 4 Lagrange), order (0 value, 1 gradient, 2 hessian, 3 reference value (bool false: jets),
+// 4 reference hessian).
+namespace {
+const SsipLaw& order_law(int which) {
+  static const section::CrossSection s1{section::circle(0.5), {}}, s2{section::circle(0.4), {}};
+  static const DiskLargeSeparationLaw large =
+      DiskLargeSeparationLaw::from_sections(s1, s2, potential_kind(0), 2);
+  static const DiskSmallGapLaw small(
+      DiskSmallGapLaw::power_terms(MoleculePotential::lennard_jones(0.2, 0.3)), 1.0, 0.5, 1.0,
+      0.4, {GapRegularization::Kind::LinearForce, 0.02});
+  static const TabulatedLaw table = [] {
+    TableOptions o;
+    o.order = 6;
+    o.n_d = 10;
+    o.n_a = o.n_b = o.n_w = 6;
+    return TabulatedLaw::build(s1, s2, potential_kind(0), o);
+  }();
+  static const QuadraticLaw quadratic(2.0 * Mat3::Identity(), Mat3::Identity(), Vec3(0, 1, 0));
+  static const LagrangeLaw lagrange(Vec3(0.3, -0.2, 1.0), Vec3(0.1, 0.4, -0.5));
+  const SsipLaw* laws[] = {&large, &small, &table, &quadratic, &lagrange};
+  return *laws[which];
+}
+const char* order_law_name(int which) {
+  static const char* names[] = {"large_separation", "small_gap_lj_reg", "tabulated", "quadratic",
+                                "lagrange"};
+  return names[which];
+}
+LawValue reference_path(const SsipLaw& law, bool hessian) {
+  if (auto* l = dynamic_cast<const DiskLargeSeparationLaw*>(&law))
+    return l->evaluate_reference(kR, kPsi, hessian);
+  if (auto* t = dynamic_cast<const TabulatedLaw*>(&law))
+    return t->evaluate_reference(kR, kPsi, hessian);
+  throw std::invalid_argument("no reference path for " + law.name());
+}
+}  // namespace
+
+static void BM_LawOrder(benchmark::State& state) {
+  const int which = static_cast<int>(state.range(0)), order = static_cast<int>(state.range(1));
+  const SsipLaw& law = order_law(which);
+  static const char* orders[] = {"value", "gradient", "hessian", "reference_bool_false",
+                                 "reference_hessian"};
+  const Order o = order == 0 ? Order::value : order == 1 ? Order::gradient : Order::hessian;
+  if (order <= 2)
+    for (auto _ : state) benchmark::DoNotOptimize(law.evaluate(kR, kPsi, o));
+  else
+    for (auto _ : state) benchmark::DoNotOptimize(reference_path(law, order == 4));
+  state.SetLabel(std::string(order_law_name(which)) + ", " + orders[order]);
+}
+BENCHMARK(BM_LawOrder)->ArgsProduct({{0, 2}, {0, 1, 2, 3, 4}});  // laws with a reference
+BENCHMARK(BM_LawOrder)->ArgsProduct({{1, 3, 4}, {0, 1, 2}});
+
+// The section-beam law (not an SsipLaw): arg order as above (0..2). Before, the bool form false
+// (now == order 1) was its cheapest path; there was no value-only path.
+static void BM_SectionBeamOrder(benchmark::State& state) {
+  const int order = static_cast<int>(state.range(0));
+  static const SectionBeamLaw law(
+      SectionBeamLaw::power_terms(MoleculePotential::lennard_jones(0.2, 0.3)), 1.0, 0.5, 1.0, 0.4,
+      {GapRegularization::Kind::LinearForce, 0.02});
+  const Vec3 c1(0.2, 0.0, 0.95), t1(0.6, 0.8, 0.0), p2(0, 0, 0), d2(1.0, 0.1, 0.05);
+  const Order o = order == 0 ? Order::value : order == 1 ? Order::gradient : Order::hessian;
+  for (auto _ : state) benchmark::DoNotOptimize(law.evaluate(c1, t1, p2, d2, o));
+  static const char* orders[] = {"value", "gradient", "hessian"};
+  state.SetLabel(orders[order]);
+}
+BENCHMARK(BM_SectionBeamOrder)->DenseRange(0, 2);

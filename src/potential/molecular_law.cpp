@@ -10,12 +10,47 @@
 
 namespace sectio::potential {
 
+namespace {
+// The series coefficients (-1)^k / (2k + offset)! for offsets 1 and 2, computed once by the
+// same operations as the loop below did per call (so the sums are bit for bit the same); a
+// division per term was most of the series' cost.
+constexpr int kTabulatedTerms = 64;  // (2 * 64 + 2)! < DBL_MAX
+const double* series_coefficients(int offset) {
+  static const auto table = [] {
+    std::array<std::array<double, kTabulatedTerms>, 3> t{};
+    for (int o = 1; o <= 2; ++o) {
+      double fact = 1;
+      for (int i = 2; i <= o; ++i) fact *= i;
+      for (int k = 0; k < kTabulatedTerms; ++k) {
+        t[o][k] = ((k % 2) ? -1.0 : 1.0) / fact;
+        fact *= (2.0 * k + o + 1) * (2.0 * k + o + 2);
+      }
+    }
+    return t;
+  }();
+  return table[offset].data();
+}
+}  // namespace
+
 void rodrigues_series(double s, int offset, int terms, double& f, double& df, double& d2f) {
   // f(s) = sum_k (-1)^k s^k / (2k + offset)!, f' and f'' term by term (no division by s).
   f = df = d2f = 0;
+  double p0 = 1, p1 = 0, p2 = 0;  // s^k, s^(k-1), s^(k-2)
+  if ((offset == 1 || offset == 2) && terms <= kTabulatedTerms) {
+    const double* cs = series_coefficients(offset);
+    for (int k = 0; k < terms; ++k) {
+      const double c = cs[k];
+      f += c * p0;
+      df += c * k * p1;
+      d2f += c * k * (k - 1) * p2;
+      p2 = p1;
+      p1 = p0;
+      p0 *= s;
+    }
+    return;
+  }
   double fact = 1;
   for (int i = 2; i <= offset; ++i) fact *= i;
-  double p0 = 1, p1 = 0, p2 = 0;  // s^k, s^(k-1), s^(k-2)
   for (int k = 0; k < terms; ++k) {
     const double c = ((k % 2) ? -1.0 : 1.0) / fact;
     f += c * p0;
@@ -26,6 +61,21 @@ void rodrigues_series(double s, int offset, int terms, double& f, double& df, do
     p0 *= s;
     fact *= (2.0 * k + offset + 1) * (2.0 * k + offset + 2);
   }
+}
+
+double rodrigues_series_value(double s, int offset, int terms) {
+  if ((offset == 1 || offset == 2) && terms <= kTabulatedTerms) {
+    const double* cs = series_coefficients(offset);
+    double f = 0, p0 = 1;
+    for (int k = 0; k < terms; ++k) {
+      f += cs[k] * p0;
+      p0 *= s;
+    }
+    return f;
+  }
+  double f, df, d2f;
+  rodrigues_series(s, offset, terms, f, df, d2f);
+  return f;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -30,6 +30,8 @@ RotationDerivatives rotation_derivatives(const Vec3& Psi, bool want_second);
 // The Rodrigues coefficients as series in s = Psi.Psi: f(s) = sum_k (-1)^k s^k/(2k+offset)!
 // (offset 1: sin t/t, offset 2: (1 - cos t)/t^2) and f', f'', summed over `terms` terms.
 void rodrigues_series(double s, int offset, int terms, double& f, double& df, double& d2f);
+// f alone, bit for bit the f of rodrigues_series.
+double rodrigues_series_value(double s, int offset, int terms);
 
 struct DirectForces {
   double pi = 0;
@@ -164,9 +166,13 @@ std::array<J, 3> jet_axis2_as(const Vec3& Psi) {
                               jet_variable<J>(5, Psi(2))};
   const J s = jet_dot(p, p);
   auto series = [&](int offset) {
-    double f, df, d2f;
-    rodrigues_series(jet_value(s), offset, 40, f, df, d2f);
-    return compose(s, f, df, d2f);
+    if constexpr (std::is_same_v<J, double>) {
+      return rodrigues_series_value(s, offset, 40);
+    } else {
+      double f, df, d2f;
+      rodrigues_series(jet_value(s), offset, 40, f, df, d2f);
+      return compose(s, f, df, d2f);
+    }
   };
   const J c1 = series(1), c2 = series(2);
   std::array<J, 3> n;
