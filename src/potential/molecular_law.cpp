@@ -35,31 +35,21 @@ const double* series_coefficients(int offset) {
 void rodrigues_series(double s, int offset, int terms, double& f, double& df, double& d2f) {
   // f(s) = sum_k (-1)^k s^k / (2k + offset)!, f' and f'' term by term (no division by s).
   f = df = d2f = 0;
-  double p0 = 1, p1 = 0, p2 = 0;  // s^k, s^(k-1), s^(k-2)
-  if ((offset == 1 || offset == 2) && terms <= kTabulatedTerms) {
-    const double* cs = series_coefficients(offset);
-    for (int k = 0; k < terms; ++k) {
-      const double c = cs[k];
-      f += c * p0;
-      df += c * k * p1;
-      d2f += c * k * (k - 1) * p2;
-      p2 = p1;
-      p1 = p0;
-      p0 *= s;
-    }
-    return;
-  }
-  double fact = 1;
+  const double* cs =
+      (offset == 1 || offset == 2) && terms <= kTabulatedTerms ? series_coefficients(offset)
+                                                                : nullptr;
+  double fact = 1;  // only without a table
   for (int i = 2; i <= offset; ++i) fact *= i;
+  double p0 = 1, p1 = 0, p2 = 0;  // s^k, s^(k-1), s^(k-2)
   for (int k = 0; k < terms; ++k) {
-    const double c = ((k % 2) ? -1.0 : 1.0) / fact;
+    const double c = cs ? cs[k] : ((k % 2) ? -1.0 : 1.0) / fact;
     f += c * p0;
     df += c * k * p1;
     d2f += c * k * (k - 1) * p2;
     p2 = p1;
     p1 = p0;
     p0 *= s;
-    fact *= (2.0 * k + offset + 1) * (2.0 * k + offset + 2);
+    if (!cs) fact *= (2.0 * k + offset + 1) * (2.0 * k + offset + 2);
   }
 }
 
