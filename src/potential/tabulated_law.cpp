@@ -205,7 +205,8 @@ TabulatedLaw TabulatedLaw::build(const section::CrossSection& s1, const section:
           const double ang = std::atan2(axis.norm(), n2.x());
           Vec3 Psi = axis.norm() > 1e-14 ? Vec3(ang * axis.normalized()) : Vec3(Vec3::Zero());
           if (n2.x() < 0 && axis.norm() <= 1e-14) Psi = Vec3(0, std::numbers::pi, 0);
-          T.values_[p] = law.evaluate(d * u1, Psi, false).pi * std::pow(d, T.power_);
+          // Order::value: the kernel's value path (its pi is the full path's, bit for bit)
+          T.values_[p] = law.evaluate(d * u1, Psi, Order::value).pi * std::pow(d, T.power_);
         }
   compute_coefficients(T.n_, T.values_, T.coef_);
   return T;
