@@ -294,7 +294,11 @@ NewtonReport Newton::run(model::NodalState& state, const NewtonTarget& target,
 
 bool Newton::settle_translations(model::NodalState& state, const NewtonTarget& target,
                                  const ExtraTerms* extra) {
-  if (distributed_) return false;
+  // Coupling multipliers (Lagrange joints): with them and the rotations held, a beam that
+  // hangs on a joint has no stiffness against rigid translation (examples/elbow: the settle
+  // moved the second arm by 1e7 x its length), and a rotational constraint's rows would be
+  // empty; Newton starts from the extrapolation alone.
+  if (distributed_ || model_.num_dofs() > model_.num_nodal_dofs()) return false;
   const int nf = map_.num_free(), nodal = model_.num_nodal_dofs();
   std::vector<bool> held(nf);  // rotations and multipliers keep their values
   for (int f = 0; f < nf; ++f) {

@@ -197,6 +197,20 @@ TEST(Predictor, QuadraticHistoryRestartsBitForBit) {
   expect_restart_bitwise("bathe_bolourchi/bend45.yaml", true);
 }
 
+// A Lagrange joint (examples/elbow): the settle solve would hold the multipliers, and the
+// second arm, hanging on the joint, would have no stiffness against rigid translation (it
+// moved by 1e7 x its length and every cut-back failed); with multipliers there is no settle.
+TEST(Predictor, LagrangeJointConvergesWithoutCutBacks) {
+  const std::string text = example("elbow/elbow_lagrange.yaml");
+  const solve::StaticSolution none = run_static(with_predictor(text, "none"));
+  const solve::StaticSolution extra = run_static(with_predictor(text, "extrapolate"));
+  ASSERT_EQ(none.result.status, "converged");
+  ASSERT_EQ(extra.result.status, "converged") << extra.result.message;
+  EXPECT_EQ(extra.result.steps.size(), none.result.steps.size()) << "no cut-back";
+  EXPECT_LE(average_iterations(extra.result), average_iterations(none.result));
+  EXPECT_LT(max_distance(none.state, extra.state), 1e-7);
+}
+
 // A clamped beam of length 1 (EI = 1) in 8 elements of order 2.
 const char* const kClamped = R"(beams:
   - name: b
