@@ -226,7 +226,7 @@ nlohmann::json evaluate_section_text(const std::string& text, const std::string&
       // A closed-form or tabulated law is an approximation: report the quadrature value at
       // the same configuration (eq. 23, the file's resolution) to judge it.
       const potential::MolecularLaw quad(s1, s2, phi, order);
-      j["quadrature"] = {{"pi", quad.evaluate(p.q.R21, p.q.Psi21, false).pi},
+      j["quadrature"] = {{"pi", quad.evaluate(p.q.R21, p.q.Psi21, potential::Order::value).pi},
                          {"resolution", order}};
     }
     if (hessian) {

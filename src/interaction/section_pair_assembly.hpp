@@ -89,6 +89,11 @@ class OffsetLaw : public potential::SsipLaw {
                                bool want_hessian) const override {
     return base_.evaluate(R21 - R0_, Psi21 - Psi0_, want_hessian);
   }
+  // The base law's own path for each order (issue 16.1): a value-only request stays one.
+  potential::LawValue evaluate(const Vec3& R21, const Vec3& Psi21,
+                               potential::Order order) const override {
+    return base_.evaluate(R21 - R0_, Psi21 - Psi0_, order);
+  }
   double cutoff() const override { return base_.cutoff(); }
 
  private:

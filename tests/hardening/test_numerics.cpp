@@ -196,9 +196,13 @@ TEST(SingularLaws, OverlappingAndCoincidentSectionsAreFiniteWithRegularization) 
       ASSERT_EQ(r.code, 0) << name << " " << places[i] << r.err;
       const auto j = nlohmann::json::parse(r.out);
       EXPECT_TRUE(all_finite(j)) << name << " " << places[i] << r.out;
-      // Full overlap with equal orientation: by symmetry no net force.
+      // Full overlap with equal orientation: by symmetry no net force, up to the round-off
+      // of sums whose terms are of the size of the energy over the radius (pi is 4e6 for
+      // lj and 6e8 for vdw here; the molecular kernel of issue 16.1 leaves 1.4e-8 = 1e-17
+      // of that where the old loop left less; a broken symmetry gives O(pi / R)).
       if (i == 0) {
-        for (int c = 0; c < 3; ++c) EXPECT_NEAR(j["F2"][c].get<double>(), 0.0, 1e-8);
+        const double scale = std::abs(j["pi"].get<double>()) / 0.5;
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(j["F2"][c].get<double>(), 0.0, 1e-14 * scale);
       }
     }
   }

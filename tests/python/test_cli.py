@@ -106,10 +106,14 @@ with tempfile.TemporaryDirectory() as tmp:
             failures.append("rollup: result.json status/steps wrong")
         if tip is not None and max(abs(c) for c in tip) > 1e-3:
             failures.append(f"rollup: tip {tip} not back at the origin")
-        # Quadratic convergence is visible in the log: the last step's final residuals.
-        norms = res["steps"][-1]["residual_norms"]
+        # Quadratic convergence is visible in the log: the first step's final residuals (it
+        # has no predictor history; with it the later steps of the roll-up, whose exact
+        # solution the extrapolation predicts, may need no iteration at all: issue 16.4).
+        norms = res["steps"][0]["residual_norms"]
         if not (len(norms) >= 3 and norms[-2] < 1e-4 and norms[-1] < 1e-9):
-            failures.append(f"rollup: last residual norms {norms[-3:]}")
+            failures.append(f"rollup: first step's last residual norms {norms[-3:]}")
+        if not res["steps"][-1]["residual_norms"][-1] < 1e-9:
+            failures.append(f"rollup: last step ends at {res['steps'][-1]['residual_norms']}")
 
 if failures:
     print("FAILED:\n  " + "\n  ".join(failures))
