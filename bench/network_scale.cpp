@@ -7,7 +7,8 @@
 //                 [--repeats R] [--no-warmup] [--baseline-triplets]
 //                 [--solvers sparse_lu,umfpack,...|none] [--no-newton] [--label TEXT]
 //                 [--dump PREFIX]  (raw doubles PREFIX.<what>.bin of the residual, K v with
-//                 v_i = sin(i+1), each solution and the state after one Newton iteration)
+//                 v_i = sin(i+1), the values of K, each solution and the state after one
+//                 Newton iteration)
 //
 // Timed separately, wall-clock medians of R repeats after one warm-up (seconds):
 //   boxes         the interaction's sample-point positions (section kinematics at its rule)
@@ -406,6 +407,7 @@ int run(const Options& o) {
     const Eigen::VectorXd kv = k * v;
     dump_doubles(o.dump, "residual", f.data(), std::size_t(f.size()));
     dump_doubles(o.dump, "tangent_times_v", kv.data(), std::size_t(kv.size()));
+    dump_doubles(o.dump, "tangent_values", k.valuePtr(), std::size_t(k.nonZeros()));
   }
   j.num("rss_assembled_mib", peak_rss_mib());
   std::cerr << "partial: " << j.text() << std::endl;  // long runs: what is measured so far

@@ -32,7 +32,9 @@ for round in $(seq 1 "${ROUNDS:-2}"); do
       echo "[$(date +%T)] round $round, $which, $t threads" >&2
       LD_LIBRARY_PATH=$blas OMP_NUM_THREADS=$t "$exe" --fibres "$fibres" --box "$side,$side,0.1" \
         --solvers umfpack --repeats "${REPEATS:-3}" --label "$which-t$t-r$round" \
-        --dump "$dumps/$which-t$t" 2>/dev/null | tail -1 >> "$out.tmp"
+        --dump "$dumps/$which-t$t" > "$dumps/run.out" 2> "$dumps/run.err" \
+        || { echo "$exe failed:" >&2; tail -5 "$dumps/run.err" >&2; exit 1; }
+      tail -1 "$dumps/run.out" >> "$out.tmp"
     done
     /usr/bin/python3 python/tools/compare_dumps.py "$dumps/base-t$t" "$dumps/new-t$t" >&2 || true
   done

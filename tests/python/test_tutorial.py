@@ -100,6 +100,9 @@ with tempfile.TemporaryDirectory() as tmp:
     check("cantilever: load factors end on 1", last["load_factor"], 1.0, abs_tol=0.0)
     if len(steps) != n_steps:
         failures.append(f"cantilever: {len(steps)} steps, expected {n_steps}")
+    its = [st["iterations"] for st in steps]
+    if its[0] > 4 or max(its[1:]) > 3:
+        failures.append(f"cantilever: Newton iterations per step {its} (tutorial: 4, then 2 or 3)")
 
     # 2. Adhesion.
     model = os.path.join(tutorial_dir, "adhesion.yaml")
@@ -124,8 +127,15 @@ with tempfile.TemporaryDirectory() as tmp:
     check("adhesion: elastic energy (tutorial: +5.2)", elastic, 5.2, abs_tol=0.06)
     check("adhesion: interaction energy (tutorial: -604.7)", interaction, -604.7, abs_tol=0.06)
     iterations = [st["iterations"] for st in res["steps"]]
-    if iterations[0] > 14 or max(iterations[1:]) > 5:
-        failures.append(f"adhesion: Newton iterations per step {iterations} (tutorial: 12, then 4 or 5)")
+    if iterations[0] > 14 or sum(iterations[1:]) > 30:
+        failures.append(f"adhesion: Newton iterations per step {iterations} (tutorial: 12, 9, 15, 3)")
+    plain = run(model, os.path.join(tmp, "adhesion_none"), "--set", "solver.predictor=none")
+    plain_iterations = [st["iterations"] for st in plain["steps"]]
+    if plain_iterations[0] > 14 or max(plain_iterations[1:]) > 5:
+        failures.append(f"adhesion, predictor none: Newton iterations per step {plain_iterations} "
+                        "(tutorial: 12, 5, 4, 4)")
+    check("adhesion: same energy without the predictor", plain["steps"][-1]["energy"],
+          res["steps"][-1]["energy"], rel=1e-9)
 
     # 3. Network in tension.
     generate = re.search(r"^(sectio generate network [^\n]*--out network\.yaml)$", tutorial, re.M)
