@@ -235,9 +235,9 @@ struct SolverDefinition {
   int max_cutbacks = 10;              // successive halvings of a failing step
   double min_step = 1e-6;             // smallest load-factor increment tried
   std::string linear_solver = "umfpack";  // umfpack, sparse_lu, dense_lu, petsc
-  // Threads of factorizations and solves: 0 = OpenMP's count (fastest); n > 0 = n, so that
-  // a solve is the same bits for any OMP_NUM_THREADS (solve::LinearSolverSettings::threads).
-  int factorization_threads = 0;
+  // Threads of factorizations and solves: n > 0 = n whatever OMP_NUM_THREADS says, 0 =
+  // OpenMP's count (solve::LinearSolverSettings::threads, which says why 1 is the default).
+  int factorization_threads = 1;
   // solver.petsc: the settings of linear_solver petsc (solve::PetscSettings, same defaults).
   struct Petsc {
     std::string ksp, pc = "lu";  // ksp "": preonly for pc lu, else gmres

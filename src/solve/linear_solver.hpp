@@ -50,12 +50,13 @@ struct PetscSettings {
 struct LinearSolverSettings {
   std::string name = "umfpack";
   PetscSettings petsc;  // used by name == "petsc"
-  // Threads of the factorization and the solves (solver.factorization_threads): 0 leaves
-  // OpenMP's count (the BLAS under UMFPACK and MUMPS then splits its sums by thread count,
-  // so solutions differ in the last bits between thread counts); 1 (or any n) runs them
-  // on n threads whatever OMP_NUM_THREADS says, so that a whole solve is the same bits for
-  // any thread count, as the assembly always is (issue 16.5).
-  int threads = 0;
+  // Threads of the factorization and the solves (solver.factorization_threads): n > 0 runs
+  // them on n threads whatever OMP_NUM_THREADS says; 0 leaves OpenMP's count. The default 1:
+  // UMFPACK on OpenBLAS factorizes a 1,000-fibre network in 1.12 s on one thread and 1.30 s
+  // on two (its fronts are small: fibres are one-dimensional), and one thread keeps a whole
+  // solve the same bits for any thread count, as the assembly always is; a threaded BLAS
+  // splits its sums by thread count (issue 16.5, BENCHMARKS.md).
+  int threads = 1;
   LinearSolverSettings() = default;
   // Implicit on purpose: a backend named alone keeps the defaults of its settings, so
   // `options.linear_solver = "umfpack"` reads as before the settings existed.

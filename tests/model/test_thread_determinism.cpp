@@ -168,8 +168,8 @@ TEST_F(ThreadDeterminism, StaticSolveSameBitsFor1And2Threads) {
   solve::StaticSolverOptions o = solve::StaticSolverOptions::from(d.solver);
   o.stop_after_steps = 3;  // 3 of the example's 10 load steps (3 % stretch)
   // The factorization on one thread whatever OMP_NUM_THREADS says (solver.
-  // factorization_threads: 1): a threaded BLAS splits its sums by thread count.
-  o.linear_solver.threads = 1;
+  // factorization_threads: 1, the default): a threaded BLAS splits its sums by thread count.
+  ASSERT_EQ(o.linear_solver.threads, 1);
   auto run = [&](int threads) {
     omp_set_num_threads(threads);
     std::ostringstream log;
@@ -204,15 +204,15 @@ TEST_F(ThreadDeterminism, StaticSolveSameBitsFor1And2Threads) {
   EXPECT_GT(moved, 1e-3);
 }
 
-// With the factorization on OpenMP's threads (the default, factorization_threads: 0) the
-// BLAS may split its sums by thread count (OpenBLAS does): the runs then differ, but only
-// at round-off, and the assembly itself keeps its bits (the tests above).
+// With the factorization on OpenMP's threads (factorization_threads: 0) the BLAS may split
+// its sums by thread count (OpenBLAS does): the runs then differ, but only at round-off,
+// and the assembly itself keeps its bits (the tests above).
 TEST_F(ThreadDeterminism, StaticSolveOnThreadedFactorizationDiffersOnlyAtRoundOff) {
   model::ModelDefinition d = network();
   const model::BeamModel m(d);
   solve::StaticSolverOptions o = solve::StaticSolverOptions::from(d.solver);
   o.stop_after_steps = 3;
-  ASSERT_EQ(o.linear_solver.threads, 0);
+  o.linear_solver.threads = 0;
   auto run = [&](int threads) {
     omp_set_num_threads(threads);
     std::ostringstream log;
