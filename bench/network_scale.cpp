@@ -286,6 +286,7 @@ int run(const Options& o) {
   threads = omp_get_max_threads();
 #endif
   j.num("threads", threads);
+  j.str("blas", solve::blas_description());  // what the factorizations ran on
   j.str("load_before", load_average());
 
   const double t_gen0 = now();
